@@ -1,0 +1,42 @@
+//! # sdf-core: the sphere-tracing toolbox
+//!
+//! Everything the chapters of the talk "Sphere-Tracing/Ray-Marching in C++" teach, as plain
+//! Rust, with no windowing or file output. Modules follow the slides:
+//!
+//! | module | slide |
+//! | --- | --- |
+//! | [`primitives2d`], [`march`] (`march_2d`) | ③ Grundlagen in 2D |
+//! | [`ray`], [`camera`] | ④ Schritt nach 3D: the ray `ro + t * rd`, matrix-free projection |
+//! | [`march`], [`sdf`], [`primitives`], [`normals`] | ⑤ Kernalgorithmus & Objektdefinitionen |
+//! | [`operators`] | ⑧ Boolesche Operationen |
+//! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
+//! | [`analytic`] | closed-form intersections the tests and the accuracy tool compare against |
+//!
+//! Conventions (after Inigo Quilez's catalogue and hg_sdf): `sd_*` are distance functions,
+//! centred at the origin, y up, each documented as **exact** (the true Euclidean distance) or
+//! a **bound** (never larger than the true distance, so the march stays safe); `op_*` combine
+//! distances. Everything is statically dispatched: a scene is a closure or a struct that
+//! implements [`Sdf`], and the march is generic over it.
+
+pub mod analytic;
+pub mod camera;
+pub mod counters;
+pub mod march;
+pub mod normals;
+pub mod operators;
+pub mod primitives;
+pub mod primitives2d;
+pub mod ray;
+pub mod scenes;
+pub mod sdf;
+pub mod shading;
+
+pub use camera::{Camera, CameraError, OrbitCamera};
+pub use counters::Counters;
+pub use march::{march, march_2d, march_along, MarchResult, MarchSettings, Outcome};
+pub use normals::{normal, NormalMethod};
+pub use ray::Ray;
+pub use sdf::{MaterialId, Sample, Sdf};
+
+/// Re-export of the vector types every signature uses.
+pub use glam::{Vec2, Vec3};

@@ -1,0 +1,110 @@
+//! The SDF abstraction: a signed distance function, statically dispatched.
+//!
+//! A scene is anything that implements [`Sdf`]: a plain closure `Fn(Vec3) -> f32` (the blanket
+//! impl), a struct, or [`with_materials`] around a closure that also returns a material id
+//! (the talk's `HitResult` struct: the id comes back *with* the distance, it is never found by
+//! comparing floats). The march, the normals and the shading are generic over `S: Sdf`, so
+//! each evaluation is an inlined call, not a virtual one.
+
+use glam::Vec3;
+
+/// Index of a material in a scene's material table; `0` is the default material.
+pub type MaterialId = u16;
+
+/// A distance together with the material of the nearest surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Signed distance to the nearest surface (negative inside).
+    pub distance: f32,
+    /// Material of that surface.
+    pub material: MaterialId,
+}
+
+impl Sample {
+    /// A sample with distance `distance` and material `material`.
+    #[inline]
+    #[must_use]
+    pub const fn new(distance: f32, material: MaterialId) -> Sample {
+        Sample { distance, material }
+    }
+
+    /// Union of two samples: the nearer one, with its material (`min` on distances).
+    #[inline]
+    #[must_use]
+    pub fn union(self, other: Sample) -> Sample {
+        if other.distance < self.distance {
+            other
+        } else {
+            self
+        }
+    }
+}
+
+/// A signed distance function: negative inside, zero on the surface, positive outside.
+pub trait Sdf: Sync {
+    /// Signed distance from `p` to the surface.
+    fn distance(&self, p: Vec3) -> f32;
+
+    /// Distance and material at `p`; scenes without materials report material 0.
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        Sample::new(self.distance(p), 0)
+    }
+}
+
+impl<F> Sdf for F
+where
+    F: Fn(Vec3) -> f32 + Sync,
+{
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        self(p)
+    }
+}
+
+/// An [`Sdf`] built from a closure that returns a [`Sample`] (distance and material).
+#[derive(Clone, Copy, Debug)]
+pub struct WithMaterials<F>(pub F);
+
+impl<F> Sdf for WithMaterials<F>
+where
+    F: Fn(Vec3) -> Sample + Sync,
+{
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        (self.0)(p).distance
+    }
+
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        (self.0)(p)
+    }
+}
+
+/// Wrap a closure returning [`Sample`] so it can be marched as an [`Sdf`].
+#[inline]
+#[must_use]
+pub fn with_materials<F>(f: F) -> WithMaterials<F>
+where
+    F: Fn(Vec3) -> Sample + Sync,
+{
+    WithMaterials(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closures_and_material_closures_are_sdfs() {
+        let sphere = |p: Vec3| p.length() - 1.0;
+        assert_eq!(sphere.distance(Vec3::new(2.0, 0.0, 0.0)), 1.0);
+        assert_eq!(sphere.sample(Vec3::ZERO).material, 0);
+        let two = with_materials(|p: Vec3| {
+            Sample::new(p.y, 1).union(Sample::new((p - Vec3::Y * 3.0).length() - 1.0, 2))
+        });
+        assert_eq!(two.sample(Vec3::new(0.0, 0.5, 0.0)).material, 1);
+        assert_eq!(two.sample(Vec3::new(0.0, 2.5, 0.0)).material, 2);
+        assert_eq!(two.distance(Vec3::new(0.0, 2.5, 0.0)), -0.5);
+    }
+}

@@ -1,0 +1,135 @@
+//! Chapter 2's simple shading (lighting proper is chapter 3), the sky, and the heat map.
+//!
+//! [`PixelShader`] is what a renderer asks of a 3D chapter: the colour of one pixel, with the
+//! work counted. [`SimpleShader`] is chapter 2's: march the primary ray, then colour a hit by
+//! its normal or by one directional light, and a miss by the sky (never the floor: the march
+//! says *miss*, it does not return a distance that happens to land on the floor).
+
+use glam::Vec3;
+
+use crate::camera::Camera;
+use crate::counters::Counters;
+use crate::march::{march, MarchSettings, Outcome};
+use crate::normals::{normal, NormalMethod, DEFAULT_NORMAL_STEP};
+use crate::sdf::Sdf;
+
+/// The colour of one pixel of a 3D chapter.
+pub trait PixelShader: Sync {
+    /// Display colour (gamma-encoded, components in `[0, 1]`) of pixel `(x, y)` in a
+    /// `width × height` image; adds the work done to `counters`.
+    fn shade(&self, x: u32, y: u32, width: u32, height: u32, counters: &mut Counters) -> Vec3;
+
+    /// The primary step budget, the top of the heat-map scale.
+    fn max_steps(&self) -> u32;
+}
+
+/// How [`SimpleShader`] colours a hit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SimpleMode {
+    /// The normal as a colour, `0.5 + 0.5 n`: shows what the gradient says.
+    Normals,
+    /// Material colour lit by one directional light, `albedo (ambient + max(n·l, 0))`.
+    #[default]
+    Light,
+}
+
+/// Colour of the sky seen along `dir`: a gradient from a pale horizon to a deeper zenith.
+#[inline]
+#[must_use]
+pub fn sky(dir: Vec3) -> Vec3 {
+    let up = dir.y.clamp(-1.0, 1.0).max(0.0);
+    let horizon = Vec3::new(0.75, 0.82, 0.90);
+    let zenith = Vec3::new(0.25, 0.45, 0.80);
+    horizon.lerp(zenith, up.sqrt())
+}
+
+/// Gamma-encode a linear colour for display: `c^(1/2.2)`, clamped to `[0, 1]`.
+#[inline]
+#[must_use]
+pub fn gamma_encode(c: Vec3) -> Vec3 {
+    let c = c.clamp(Vec3::ZERO, Vec3::ONE);
+    Vec3::new(c.x.powf(1.0 / 2.2), c.y.powf(1.0 / 2.2), c.z.powf(1.0 / 2.2))
+}
+
+/// Heat-map colour for `f` in `[0, 1]` (0 = few steps, dark blue; 1 = the step budget, red
+/// to white). Values outside are clamped; NaN maps to 0.
+#[must_use]
+pub fn heat_colour(f: f32) -> Vec3 {
+    let f = if f.is_nan() { 0.0 } else { f.clamp(0.0, 1.0) };
+    const STOPS: [Vec3; 5] = [
+        Vec3::new(0.02, 0.02, 0.20),
+        Vec3::new(0.05, 0.35, 0.85),
+        Vec3::new(0.10, 0.80, 0.40),
+        Vec3::new(0.95, 0.80, 0.10),
+        Vec3::new(0.90, 0.10, 0.05),
+    ];
+    let x = f * (STOPS.len() - 1) as f32;
+    let i = (x as usize).min(STOPS.len() - 2);
+    STOPS[i].lerp(STOPS[i + 1], x - i as f32)
+}
+
+/// Chapter 2's renderer: march, then colour by normal or by one light; sky on a miss.
+#[derive(Clone, Debug)]
+pub struct SimpleShader<S> {
+    /// The scene.
+    pub sdf: S,
+    /// The view.
+    pub camera: Camera,
+    /// March settings of the primary rays.
+    pub march: MarchSettings,
+    /// How normals are estimated.
+    pub normals: NormalMethod,
+    /// Normal colours or a light.
+    pub mode: SimpleMode,
+    /// Unit direction *toward* the light.
+    pub light_dir: Vec3,
+    /// Linear base colour per material id (ids past the end use the last entry).
+    pub palette: Vec<Vec3>,
+}
+
+impl<S: Sdf> SimpleShader<S> {
+    /// Colour of a primary ray (counted in `counters`).
+    #[inline]
+    pub fn shade_ray(&self, ray: &crate::ray::Ray, counters: &mut Counters) -> Vec3 {
+        let r = march(&self.sdf, ray, &self.march);
+        counters.primary(&r);
+        match r.outcome {
+            Outcome::Hit => {
+                let p = ray.at(r.t);
+                let n = normal(&self.sdf, p, self.normals, DEFAULT_NORMAL_STEP, -ray.dir);
+                counters.sdf_evals += u64::from(self.normals.evals());
+                let lin = match self.mode {
+                    SimpleMode::Normals => return 0.5 + 0.5 * n,
+                    SimpleMode::Light => {
+                        let id = self.sdf.sample(p).material as usize;
+                        counters.sdf_evals += 1;
+                        let albedo = self.palette.get(id).or(self.palette.last()).copied().unwrap_or(Vec3::ONE);
+                        let diffuse = n.dot(self.light_dir).max(0.0);
+                        let sky_light = 0.5 + 0.5 * n.y;
+                        albedo * (0.9 * diffuse + 0.15 * sky_light)
+                    }
+                };
+                gamma_encode(lin)
+            }
+            // The march cannot tell what lies beyond its budget; the heat map shows these
+            // pixels at full scale, the image shows sky.
+            Outcome::Miss | Outcome::StepLimit => gamma_encode(sky(ray.dir)),
+            // The eye is inside a solid: nothing visible.
+            Outcome::Inside => Vec3::ZERO,
+            // A NaN distance: a bug in the SDF, shown loudly.
+            Outcome::Invalid => Vec3::new(1.0, 0.0, 1.0),
+        }
+    }
+}
+
+impl<S: Sdf> PixelShader for SimpleShader<S> {
+    #[inline]
+    fn shade(&self, x: u32, y: u32, width: u32, height: u32, counters: &mut Counters) -> Vec3 {
+        let ray = self.camera.ray_for_pixel(x, y, width, height);
+        self.shade_ray(&ray, counters)
+    }
+
+    fn max_steps(&self) -> u32 {
+        self.march.max_steps
+    }
+}
