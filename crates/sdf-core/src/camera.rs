@@ -1,7 +1,8 @@
 //! Matrix-free 3D projection (slide ④ "Schritt nach 3D").
 //!
 //! A look-at camera is three unit vectors and a zoom: `forward` from the eye to the target,
-//! `right = normalize(forward × up)` and `up = right × forward`. The image plane sits at
+//! `right = normalize(world_up × forward)` and `up = forward × right` (looking along +z with
+//! y up, +x is on the right, as in the talk's shaders). The image plane sits at
 //! distance `zoom` in front of the eye; a pixel's normalised coordinate `uv` (x in
 //! `[-aspect, aspect]`, y in `[-1, 1]`) gives the ray direction
 //! `normalize(forward * zoom + uv.x * right + uv.y * up)`. No matrices, no normalising of
@@ -53,22 +54,35 @@ impl Camera {
     /// A camera at `eye` looking at `target`; `world_up` picks the roll (use `Vec3::Y`). When
     /// the view is parallel to `world_up` another up vector is chosen, so any two distinct
     /// points give a valid camera.
-    pub fn look_at(eye: Vec3, target: Vec3, world_up: Vec3, zoom: f32) -> Result<Camera, CameraError> {
+    pub fn look_at(
+        eye: Vec3,
+        target: Vec3,
+        world_up: Vec3,
+        zoom: f32,
+    ) -> Result<Camera, CameraError> {
         if !eye.is_finite() || !target.is_finite() || !world_up.is_finite() || !zoom.is_finite() {
             return Err(CameraError::NotFinite);
         }
         if !(zoom > 0.0) {
             return Err(CameraError::BadZoom);
         }
-        let forward = (target - eye).try_normalize().ok_or(CameraError::EyeAtTarget)?;
-        let right = forward
-            .cross(world_up)
+        let forward = (target - eye)
             .try_normalize()
-            .or_else(|| forward.cross(Vec3::Z).try_normalize())
-            .or_else(|| forward.cross(Vec3::X).try_normalize())
+            .ok_or(CameraError::EyeAtTarget)?;
+        let right = world_up
+            .cross(forward)
+            .try_normalize()
+            .or_else(|| Vec3::Z.cross(forward).try_normalize())
+            .or_else(|| Vec3::X.cross(forward).try_normalize())
             .ok_or(CameraError::NotFinite)?;
-        let up = right.cross(forward);
-        Ok(Camera { eye, forward, right, up, zoom })
+        let up = forward.cross(right);
+        Ok(Camera {
+            eye,
+            forward,
+            right,
+            up,
+            zoom,
+        })
     }
 
     /// Normalised coordinate of the centre of pixel `(x, y)` in a `width × height` image
@@ -86,7 +100,10 @@ impl Camera {
     #[must_use]
     pub fn ray(&self, uv: Vec2) -> Ray {
         let d = self.forward * self.zoom + uv.x * self.right + uv.y * self.up;
-        Ray { origin: self.eye, dir: d.normalize() }
+        Ray {
+            origin: self.eye,
+            dir: d.normalize(),
+        }
     }
 
     /// The primary ray through the centre of pixel `(x, y)`.
@@ -122,9 +139,18 @@ impl OrbitCamera {
     pub fn from_eye(eye: Vec3, target: Vec3, zoom: f32) -> OrbitCamera {
         let d = eye - target;
         let distance = d.length().max(1e-3);
-        let pitch = (d.y / distance).clamp(-1.0, 1.0).asin().clamp(-MAX_PITCH, MAX_PITCH);
+        let pitch = (d.y / distance)
+            .clamp(-1.0, 1.0)
+            .asin()
+            .clamp(-MAX_PITCH, MAX_PITCH);
         let yaw = d.x.atan2(-d.z);
-        OrbitCamera { target, yaw, pitch, distance, zoom }
+        OrbitCamera {
+            target,
+            yaw,
+            pitch,
+            distance,
+            zoom,
+        }
     }
 
     /// Eye position on the orbit.
@@ -161,6 +187,11 @@ mod tests {
         assert!(c.forward.dot(c.up).abs() < 1e-6);
         assert!((c.right.length() - 1.0).abs() < 1e-6 && (c.up.length() - 1.0).abs() < 1e-6);
         assert!(c.up.y > 0.0, "up points up");
+        let c = Camera::look_at(Vec3::new(0.0, 0.0, -5.0), Vec3::ZERO, Vec3::Y, 1.0).unwrap();
+        assert!(
+            (c.right - Vec3::X).length() < 1e-6,
+            "+x is right when looking along +z"
+        );
         let r = c.ray(Vec2::ZERO);
         assert!(r.dir.dot(c.forward) > 0.999_999);
     }
@@ -169,16 +200,31 @@ mod tests {
     fn aspect_ratio_keeps_pixels_square() {
         // In a 2:1 image the right edge is at uv.x = 2 (for pixel centres, just inside).
         let uv = Camera::pixel_uv(199.5, 99.5, 200, 100);
-        assert!((uv.x - 2.0).abs() < 1e-5 && (uv.y + 1.0).abs() < 1e-5, "{uv}");
+        assert!(
+            (uv.x - 2.0).abs() < 1e-5 && (uv.y + 1.0).abs() < 1e-5,
+            "{uv}"
+        );
         let uv = Camera::pixel_uv(-0.5, -0.5, 200, 100);
-        assert!((uv.x + 2.0).abs() < 1e-5 && (uv.y - 1.0).abs() < 1e-5, "{uv}");
+        assert!(
+            (uv.x + 2.0).abs() < 1e-5 && (uv.y - 1.0).abs() < 1e-5,
+            "{uv}"
+        );
     }
 
     #[test]
     fn degenerate_cameras_are_errors_or_valid() {
-        assert_eq!(Camera::look_at(Vec3::ONE, Vec3::ONE, Vec3::Y, 1.0), Err(CameraError::EyeAtTarget));
-        assert_eq!(Camera::look_at(Vec3::NAN, Vec3::ONE, Vec3::Y, 1.0), Err(CameraError::NotFinite));
-        assert_eq!(Camera::look_at(Vec3::ZERO, Vec3::X, Vec3::Y, 0.0), Err(CameraError::BadZoom));
+        assert_eq!(
+            Camera::look_at(Vec3::ONE, Vec3::ONE, Vec3::Y, 1.0),
+            Err(CameraError::EyeAtTarget)
+        );
+        assert_eq!(
+            Camera::look_at(Vec3::NAN, Vec3::ONE, Vec3::Y, 1.0),
+            Err(CameraError::NotFinite)
+        );
+        assert_eq!(
+            Camera::look_at(Vec3::ZERO, Vec3::X, Vec3::Y, 0.0),
+            Err(CameraError::BadZoom)
+        );
         // Looking straight down still works.
         let c = Camera::look_at(Vec3::Y * 5.0, Vec3::ZERO, Vec3::Y, 1.0).unwrap();
         assert!(c.right.is_finite() && c.up.is_finite());

@@ -93,7 +93,10 @@ impl MarchSettings {
     /// Check every field; the error names the field and the accepted range.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.epsilon > 0.0 && self.epsilon.is_finite()) {
-            return Err(format!("epsilon must be a positive finite number, got {}", self.epsilon));
+            return Err(format!(
+                "epsilon must be a positive finite number, got {}",
+                self.epsilon
+            ));
         }
         if !(self.relative_epsilon >= 0.0 && self.relative_epsilon < 1.0) {
             return Err(format!(
@@ -114,7 +117,10 @@ impl MarchSettings {
             ));
         }
         if !(self.step_factor > 0.0 && self.step_factor < 2.0) {
-            return Err(format!("step factor must be in (0, 2), got {}", self.step_factor));
+            return Err(format!(
+                "step factor must be in (0, 2), got {}",
+                self.step_factor
+            ));
         }
         Ok(())
     }
@@ -154,7 +160,11 @@ impl MarchResult {
 /// March along a ray given only as "distance at parameter t", calling `observe(t, d)` for
 /// every evaluation. The 3D ([`march`]) and 2D ([`march_2d`]) loops are this one.
 #[inline]
-pub fn march_along<D, O>(mut distance_at: D, settings: &MarchSettings, mut observe: O) -> MarchResult
+pub fn march_along<D, O>(
+    mut distance_at: D,
+    settings: &MarchSettings,
+    mut observe: O,
+) -> MarchResult
 where
     D: FnMut(f32) -> f32,
     O: FnMut(f32, f32),
@@ -165,30 +175,70 @@ where
     for step in 1..=settings.max_steps {
         let d = distance_at(t);
         if d.is_nan() {
-            return MarchResult { outcome: Outcome::Invalid, t, steps: step, evals: step, distance: last };
+            return MarchResult {
+                outcome: Outcome::Invalid,
+                t,
+                steps: step,
+                evals: step,
+                distance: last,
+            };
         }
         observe(t, d);
         last = finite(d);
         let threshold = settings.threshold(t);
         if step == 1 && d <= -threshold {
-            return MarchResult { outcome: Outcome::Inside, t, steps: step, evals: step, distance: last };
+            return MarchResult {
+                outcome: Outcome::Inside,
+                t,
+                steps: step,
+                evals: step,
+                distance: last,
+            };
         }
         if d < threshold {
-            return MarchResult { outcome: Outcome::Hit, t, steps: step, evals: step, distance: last };
+            return MarchResult {
+                outcome: Outcome::Hit,
+                t,
+                steps: step,
+                evals: step,
+                distance: last,
+            };
         }
         let next = t + d * settings.step_factor;
         if !(next <= settings.max_distance) {
-            let t = if next.is_finite() { next } else { settings.max_distance };
-            return MarchResult { outcome: Outcome::Miss, t, steps: step, evals: step, distance: last };
+            let t = if next.is_finite() {
+                next
+            } else {
+                settings.max_distance
+            };
+            return MarchResult {
+                outcome: Outcome::Miss,
+                t,
+                steps: step,
+                evals: step,
+                distance: last,
+            };
         }
         if next == t {
             // The step is below f32 resolution at this t: no further progress is possible.
-            return MarchResult { outcome: Outcome::StepLimit, t, steps: step, evals: step, distance: last };
+            return MarchResult {
+                outcome: Outcome::StepLimit,
+                t,
+                steps: step,
+                evals: step,
+                distance: last,
+            };
         }
         t = next;
     }
     let n = settings.max_steps;
-    MarchResult { outcome: Outcome::StepLimit, t, steps: n, evals: n, distance: last }
+    MarchResult {
+        outcome: Outcome::StepLimit,
+        t,
+        steps: n,
+        evals: n,
+        distance: last,
+    }
 }
 
 /// Sphere-trace `sdf` along `ray` (the slide's `raymarch(ro, rd)`).
@@ -212,7 +262,13 @@ where
 /// Sphere-trace a 2D distance field from `origin` along the unit direction `dir`, calling
 /// `observe(t, d)` at every step (chapter 1 draws a circle of radius `d` at each one).
 #[inline]
-pub fn march_2d<F, O>(sdf: F, origin: Vec2, dir: Vec2, settings: &MarchSettings, observe: O) -> MarchResult
+pub fn march_2d<F, O>(
+    sdf: F,
+    origin: Vec2,
+    dir: Vec2,
+    settings: &MarchSettings,
+    observe: O,
+) -> MarchResult
 where
     F: Fn(Vec2) -> f32,
     O: FnMut(f32, f32),
@@ -233,7 +289,11 @@ mod tests {
     #[test]
     fn hits_a_sphere_in_front() {
         let s = |p: Vec3| sd_sphere(p, 1.0);
-        let r = march(&s, &ray(Vec3::new(0.0, 0.0, -5.0), Vec3::Z), &MarchSettings::default());
+        let r = march(
+            &s,
+            &ray(Vec3::new(0.0, 0.0, -5.0), Vec3::Z),
+            &MarchSettings::default(),
+        );
         assert_eq!(r.outcome, Outcome::Hit);
         assert!((r.t - 4.0).abs() < 2e-3, "t = {}", r.t);
     }
@@ -241,7 +301,11 @@ mod tests {
     #[test]
     fn misses_when_leaving_max_distance() {
         let s = |p: Vec3| sd_sphere(p, 1.0);
-        let r = march(&s, &ray(Vec3::new(0.0, 3.0, -5.0), Vec3::Z), &MarchSettings::default());
+        let r = march(
+            &s,
+            &ray(Vec3::new(0.0, 3.0, -5.0), Vec3::Z),
+            &MarchSettings::default(),
+        );
         assert_eq!(r.outcome, Outcome::Miss);
         assert!(r.t.is_finite());
     }
@@ -250,8 +314,15 @@ mod tests {
     fn running_out_of_steps_is_not_a_hit() {
         // A grazing ray over a plane with 8 steps cannot reach the plane.
         let s = |p: Vec3| sd_plane(p, 0.0);
-        let settings = MarchSettings { max_steps: 8, ..MarchSettings::default() };
-        let r = march(&s, &ray(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -0.05, 1.0)), &settings);
+        let settings = MarchSettings {
+            max_steps: 8,
+            ..MarchSettings::default()
+        };
+        let r = march(
+            &s,
+            &ray(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, -0.05, 1.0)),
+            &settings,
+        );
         assert_eq!(r.outcome, Outcome::StepLimit);
         assert_eq!(r.steps, 8);
     }
@@ -280,20 +351,44 @@ mod tests {
     fn stalls_far_away_end_as_step_limit() {
         // A constant tiny distance far from the origin cannot move t in f32.
         let s = |_: Vec3| 1e-2;
-        let settings = MarchSettings { max_distance: 1e9, max_steps: 1_000_000, ..Default::default() };
-        let far = Ray { origin: Vec3::ZERO, dir: Vec3::X };
-        let r = march_along(|t| if t < 1e6 { 1e6 } else { s(far.at(t)) }, &settings, |_, _| {});
+        let settings = MarchSettings {
+            max_distance: 1e9,
+            max_steps: 1_000_000,
+            ..Default::default()
+        };
+        let far = Ray {
+            origin: Vec3::ZERO,
+            dir: Vec3::X,
+        };
+        let r = march_along(
+            |t| if t < 1e6 { 1e6 } else { s(far.at(t)) },
+            &settings,
+            |_, _| {},
+        );
         assert_eq!(r.outcome, Outcome::StepLimit);
-        assert!(r.steps < 10, "stall must be detected, took {} steps", r.steps);
+        assert!(
+            r.steps < 10,
+            "stall must be detected, took {} steps",
+            r.steps
+        );
     }
 
     #[test]
     fn validate_names_the_field() {
-        let bad = MarchSettings { epsilon: -1.0, ..Default::default() };
+        let bad = MarchSettings {
+            epsilon: -1.0,
+            ..Default::default()
+        };
         assert!(bad.validate().unwrap_err().contains("epsilon"));
-        let bad = MarchSettings { max_steps: 0, ..Default::default() };
+        let bad = MarchSettings {
+            max_steps: 0,
+            ..Default::default()
+        };
         assert!(bad.validate().unwrap_err().contains("max steps"));
-        let bad = MarchSettings { max_distance: f32::INFINITY, ..Default::default() };
+        let bad = MarchSettings {
+            max_distance: f32::INFINITY,
+            ..Default::default()
+        };
         assert!(bad.validate().unwrap_err().contains("max distance"));
         assert!(MarchSettings::default().validate().is_ok());
     }

@@ -48,7 +48,9 @@ impl NormalMethod {
             "forward" => Ok(NormalMethod::Forward),
             "central" => Ok(NormalMethod::Central),
             "tetrahedron" | "tetra" => Ok(NormalMethod::Tetrahedron),
-            other => Err(format!("unknown normal method `{other}` (forward, central, tetrahedron)")),
+            other => Err(format!(
+                "unknown normal method `{other}` (forward, central, tetrahedron)"
+            )),
         }
     }
 }
@@ -67,11 +69,13 @@ pub fn gradient<S: Sdf + ?Sized>(sdf: &S, p: Vec3, method: NormalMethod, h: f32)
                 f(p + Vec3::Z * h) - d,
             ) / h
         }
-        NormalMethod::Central => Vec3::new(
-            f(p + Vec3::X * h) - f(p - Vec3::X * h),
-            f(p + Vec3::Y * h) - f(p - Vec3::Y * h),
-            f(p + Vec3::Z * h) - f(p - Vec3::Z * h),
-        ) / (2.0 * h),
+        NormalMethod::Central => {
+            Vec3::new(
+                f(p + Vec3::X * h) - f(p - Vec3::X * h),
+                f(p + Vec3::Y * h) - f(p - Vec3::Y * h),
+                f(p + Vec3::Z * h) - f(p - Vec3::Z * h),
+            ) / (2.0 * h)
+        }
         NormalMethod::Tetrahedron => {
             let k0 = Vec3::new(1.0, -1.0, -1.0);
             let k1 = Vec3::new(-1.0, -1.0, 1.0);
@@ -87,7 +91,13 @@ pub fn gradient<S: Sdf + ?Sized>(sdf: &S, p: Vec3, method: NormalMethod, h: f32)
 /// not finite. A good fallback for a shaded hit is `-ray.dir` (facing the viewer).
 #[inline]
 #[must_use]
-pub fn normal<S: Sdf + ?Sized>(sdf: &S, p: Vec3, method: NormalMethod, h: f32, fallback: Vec3) -> Vec3 {
+pub fn normal<S: Sdf + ?Sized>(
+    sdf: &S,
+    p: Vec3,
+    method: NormalMethod,
+    h: f32,
+    fallback: Vec3,
+) -> Vec3 {
     let g = gradient(sdf, p, method, h);
     let len2 = g.length_squared();
     if len2 > 1e-12 && len2.is_finite() {
@@ -106,7 +116,11 @@ mod tests {
     fn sphere_normals_point_outward_for_every_method() {
         let s = |p: Vec3| sd_sphere(p, 1.0);
         let p = Vec3::new(0.3, -0.5, 0.7).normalize();
-        for m in [NormalMethod::Forward, NormalMethod::Central, NormalMethod::Tetrahedron] {
+        for m in [
+            NormalMethod::Forward,
+            NormalMethod::Central,
+            NormalMethod::Tetrahedron,
+        ] {
             let n = normal(&s, p, m, DEFAULT_NORMAL_STEP, Vec3::Y);
             assert!(n.dot(p) > 0.9999, "{m:?}: {n}");
         }
@@ -117,7 +131,13 @@ mod tests {
         let sheet = |p: Vec3| p.y.abs();
         let n = normal(&sheet, Vec3::ZERO, NormalMethod::Central, 1e-3, -Vec3::Z);
         assert_eq!(n, -Vec3::Z);
-        let n = normal(&sheet, Vec3::ZERO, NormalMethod::Tetrahedron, 1e-3, -Vec3::Z);
+        let n = normal(
+            &sheet,
+            Vec3::ZERO,
+            NormalMethod::Tetrahedron,
+            1e-3,
+            -Vec3::Z,
+        );
         assert!(n.is_finite() && (n.length() - 1.0).abs() < 1e-5);
     }
 

@@ -74,7 +74,11 @@ pub fn sd_capsule(p: Vec3, a: Vec3, b: Vec3, r: f32) -> f32 {
     let pa = p - a;
     let ba = b - a;
     let len2 = ba.length_squared();
-    let h = if len2 > 0.0 { (pa.dot(ba) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let h = if len2 > 0.0 {
+        (pa.dot(ba) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (pa - ba * h).length() - r
 }
 
@@ -96,8 +100,16 @@ pub fn sd_cone(p: Vec3, r: f32, h: f32) -> f32 {
     let q = Vec2::new(r, -h);
     let w = Vec2::new(p.xz().length(), p.y);
     let qq = q.length_squared();
-    let a = if qq > 0.0 { w - q * (w.dot(q) / qq).clamp(0.0, 1.0) } else { w };
-    let bx = if q.x != 0.0 { (w.x / q.x).clamp(0.0, 1.0) } else { 0.0 };
+    let a = if qq > 0.0 {
+        w - q * (w.dot(q) / qq).clamp(0.0, 1.0)
+    } else {
+        w
+    };
+    let bx = if q.x != 0.0 {
+        (w.x / q.x).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let b = w - q * Vec2::new(bx, 1.0);
     let k = if q.y < 0.0 { -1.0 } else { 1.0 };
     let d = a.length_squared().min(b.length_squared());

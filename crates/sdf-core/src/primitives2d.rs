@@ -38,7 +38,11 @@ pub fn sd_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     let pa = p - a;
     let ba = b - a;
     let len2 = ba.length_squared();
-    let h = if len2 > 0.0 { (pa.dot(ba) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let h = if len2 > 0.0 {
+        (pa.dot(ba) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (pa - ba * h).length()
 }
 

@@ -25,7 +25,10 @@ impl Ray {
         if !(len > 1e-20) || !len.is_finite() {
             return None;
         }
-        Some(Ray { origin, dir: dir / len })
+        Some(Ray {
+            origin,
+            dir: dir / len,
+        })
     }
 
     /// The point at parameter `t`: `ro + t * rd`.

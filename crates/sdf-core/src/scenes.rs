@@ -38,13 +38,15 @@ impl BasicObjects {
     /// The view of the talk's screenshot: slightly above, looking at the three objects.
     #[must_use]
     pub fn orbit() -> OrbitCamera {
-        OrbitCamera::from_eye(Vec3::new(0.0, 2.6, -6.5), Vec3::new(0.0, 0.9, 0.5), 1.6)
+        OrbitCamera::from_eye(Vec3::new(0.0, 2.4, -5.2), Vec3::new(0.0, 0.9, 0.6), 1.5)
     }
 
     /// [`Self::orbit`] as a camera.
     #[must_use]
     pub fn camera() -> Camera {
-        Self::orbit().camera().expect("the default orbit is a valid camera")
+        Self::orbit()
+            .camera()
+            .expect("the default orbit is a valid camera")
     }
 
     /// The base colour of each material id (linear RGB), index = id.
@@ -70,9 +72,18 @@ impl Sdf for BasicObjects {
     #[inline]
     fn sample(&self, p: Vec3) -> Sample {
         Sample::new(sd_plane(p, 0.0), Self::FLOOR)
-            .union(Sample::new(sd_sphere(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS), Self::SPHERE))
-            .union(Sample::new(sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4), Self::CYLINDER))
-            .union(Sample::new(sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF), Self::BOX))
+            .union(Sample::new(
+                sd_sphere(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS),
+                Self::SPHERE,
+            ))
+            .union(Sample::new(
+                sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4),
+                Self::CYLINDER,
+            ))
+            .union(Sample::new(
+                sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF),
+                Self::BOX,
+            ))
     }
 }
 
@@ -119,10 +130,13 @@ impl NamedScene {
 
     /// Look a scene up by its name; the error lists the known names.
     pub fn from_name(name: &str) -> Result<NamedScene, String> {
-        Self::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
-            let names: Vec<&str> = Self::ALL.iter().map(|s| s.name()).collect();
-            format!("unknown scene `{name}`; known scenes: {}", names.join(", "))
-        })
+        Self::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Self::ALL.iter().map(|s| s.name()).collect();
+                format!("unknown scene `{name}`; known scenes: {}", names.join(", "))
+            })
     }
 }
 

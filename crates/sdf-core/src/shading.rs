@@ -48,7 +48,11 @@ pub fn sky(dir: Vec3) -> Vec3 {
 #[must_use]
 pub fn gamma_encode(c: Vec3) -> Vec3 {
     let c = c.clamp(Vec3::ZERO, Vec3::ONE);
-    Vec3::new(c.x.powf(1.0 / 2.2), c.y.powf(1.0 / 2.2), c.z.powf(1.0 / 2.2))
+    Vec3::new(
+        c.x.powf(1.0 / 2.2),
+        c.y.powf(1.0 / 2.2),
+        c.z.powf(1.0 / 2.2),
+    )
 }
 
 /// Heat-map colour for `f` in `[0, 1]` (0 = few steps, dark blue; 1 = the step budget, red
@@ -103,7 +107,12 @@ impl<S: Sdf> SimpleShader<S> {
                     SimpleMode::Light => {
                         let id = self.sdf.sample(p).material as usize;
                         counters.sdf_evals += 1;
-                        let albedo = self.palette.get(id).or(self.palette.last()).copied().unwrap_or(Vec3::ONE);
+                        let albedo = self
+                            .palette
+                            .get(id)
+                            .or(self.palette.last())
+                            .copied()
+                            .unwrap_or(Vec3::ONE);
                         let diffuse = n.dot(self.light_dir).max(0.0);
                         let sky_light = 0.5 + 0.5 * n.y;
                         albedo * (0.9 * diffuse + 0.15 * sky_light)

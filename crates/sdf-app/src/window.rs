@@ -1,0 +1,124 @@
+//! The interactive window (minifb): one loop for every chapter.
+//!
+//! Keys every chapter shares: ESC quits, SPACE pauses the animation, H toggles the heat map
+//! of steps per pixel (3D chapters). A left-button drag is passed to the chapter (orbit).
+//! The title shows ms per frame and mean steps per pixel. Time is read once per frame.
+
+use std::time::{Duration, Instant};
+
+use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+
+use crate::frame::Frame;
+use crate::stats::FrameStats;
+use crate::{output, Chapter, CommonArgs, FrameContext};
+
+/// Why no window could be opened, with the way out.
+fn no_display(detail: &str) -> String {
+    format!("no display available ({detail}); render headless instead with --png out.png")
+}
+
+/// Open the window and run the chapter until ESC or the window is closed.
+pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), String> {
+    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        return Err(no_display("DISPLAY is not set"));
+    }
+    let (w, h) = (args.width as usize, args.height as usize);
+    let mut window = Window::new(chapter.name(), w, h, WindowOptions::default())
+        .map_err(|e| no_display(&format!("cannot open a window: {e}")))?;
+    window.set_target_fps(0);
+
+    eprintln!(
+        "{}: ESC quit, SPACE pause, H heat map, drag to orbit",
+        chapter.name()
+    );
+    for line in chapter.key_help() {
+        eprintln!("  {line}");
+    }
+
+    let mut frame = Frame::new(args.width, args.height);
+    let mut heat = args.heat && chapter.has_heat_map();
+    let mut paused = false;
+    let mut time = args.time;
+    let mut last_tick = Instant::now();
+    let mut last_mouse: Option<(f32, f32)> = None;
+    let mut last_title = Instant::now() - Duration::from_secs(1);
+    let mut ms_avg = 0.0_f64;
+    let mut last_stats: Option<FrameStats> = None;
+
+    while window.is_open() && !window.is_key_down(Key::Escape) {
+        // Time, once per frame.
+        let now = Instant::now();
+        if !paused {
+            time += now.duration_since(last_tick).as_secs_f32();
+        }
+        last_tick = now;
+
+        for key in window.get_keys_pressed(KeyRepeat::No) {
+            match key {
+                Key::Space => paused = !paused,
+                Key::H if chapter.has_heat_map() => heat = !heat,
+                other => {
+                    if let Some(msg) = chapter.key(other) {
+                        eprintln!("{msg}");
+                    }
+                }
+            }
+        }
+        let mouse = window.get_mouse_pos(MouseMode::Discard);
+        if window.get_mouse_down(MouseButton::Left) {
+            if let (Some((x0, y0)), Some((x1, y1))) = (last_mouse, mouse) {
+                if x0 != x1 || y0 != y1 {
+                    chapter.drag(x1 - x0, y1 - y0);
+                }
+            }
+            last_mouse = mouse;
+        } else {
+            last_mouse = None;
+        }
+
+        let ctx = FrameContext {
+            time,
+            heat_map: heat,
+            mouse,
+        };
+        let start = Instant::now();
+        let counters = chapter.render(&mut frame, &ctx);
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        ms_avg = if ms_avg == 0.0 {
+            ms
+        } else {
+            0.9 * ms_avg + 0.1 * ms
+        };
+        let stats = FrameStats::new(chapter.name(), &frame, &counters, time, ms);
+
+        if last_title.elapsed() > Duration::from_millis(250) {
+            let mut title = format!(
+                "{} | {:.1} ms | {:.1} steps/px",
+                chapter.name(),
+                ms_avg,
+                stats.steps_mean
+            );
+            let status = chapter.status();
+            if !status.is_empty() {
+                title.push_str(" | ");
+                title.push_str(&status);
+            }
+            if heat {
+                title.push_str(" | heat map");
+            }
+            if paused {
+                title.push_str(" | paused");
+            }
+            window.set_title(&title);
+            last_title = Instant::now();
+        }
+        last_stats = Some(stats);
+        window
+            .update_with_buffer(&frame.pixels, w, h)
+            .map_err(|e| format!("the window stopped accepting frames: {e}"))?;
+    }
+    if let (Some(path), Some(stats)) = (&args.stats, &last_stats) {
+        output::write_stats(path, stats)?;
+    }
+    Ok(())
+}
