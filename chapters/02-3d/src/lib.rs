@@ -150,7 +150,7 @@ impl Chapter for BasicObjectsChapter {
     }
 
     fn drag(&mut self, dx: f32, dy: f32) {
-        self.orbit.drag(dx, dy, 0.01);
+        self.orbit.drag(dx, dy, 0.005);
     }
 
     fn status(&self) -> String {

@@ -41,6 +41,10 @@ pub struct CommonArgs {
     #[arg(long)]
     pub heat: bool,
 
+    /// Open the window with the animation paused (SPACE resumes).
+    #[arg(long)]
+    pub paused: bool,
+
     /// Render threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub threads: Option<u16>,
@@ -75,6 +79,7 @@ impl Default for CommonArgs {
             time: 0.0,
             stats: None,
             heat: false,
+            paused: false,
             threads: None,
         }
     }

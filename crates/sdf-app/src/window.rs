@@ -4,9 +4,11 @@
 //! of steps per pixel (3D chapters). A left-button drag is passed to the chapter (orbit).
 //! The title shows ms per frame and mean steps per pixel. Time is read once per frame.
 
+use std::cell::RefCell;
+use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-use minifb::{Key, KeyRepeat, MouseButton, MouseMode, Window, WindowOptions};
+use minifb::{InputCallback, Key, MouseButton, MouseMode, Window, WindowOptions};
 
 use crate::frame::Frame;
 use crate::stats::FrameStats;
@@ -15,6 +17,20 @@ use crate::{output, Chapter, CommonArgs, FrameContext};
 /// Why no window could be opened, with the way out.
 fn no_display(detail: &str) -> String {
     format!("no display available ({detail}); render headless instead with --png out.png")
+}
+
+/// Collects every key press as it arrives. Polling key state once per frame would lose a tap
+/// whose press and release both fall between two frames of a slow scene.
+struct KeyQueue(Rc<RefCell<Vec<Key>>>);
+
+impl InputCallback for KeyQueue {
+    fn add_char(&mut self, _uni_char: u32) {}
+
+    fn set_key_state(&mut self, key: Key, down: bool) {
+        if down {
+            self.0.borrow_mut().push(key);
+        }
+    }
 }
 
 /// Open the window and run the chapter until ESC or the window is closed.
@@ -26,6 +42,8 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
     let mut window = Window::new(chapter.name(), w, h, WindowOptions::default())
         .map_err(|e| no_display(&format!("cannot open a window: {e}")))?;
     window.set_target_fps(0);
+    let pressed = Rc::new(RefCell::new(Vec::new()));
+    window.set_input_callback(Box::new(KeyQueue(Rc::clone(&pressed))));
 
     eprintln!(
         "{}: ESC quit, SPACE pause, H heat map, drag to orbit",
@@ -37,24 +55,32 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
 
     let mut frame = Frame::new(args.width, args.height);
     let mut heat = args.heat && chapter.has_heat_map();
-    let mut paused = false;
+    let mut paused = args.paused;
     let mut time = args.time;
     let mut last_tick = Instant::now();
     let mut last_mouse: Option<(f32, f32)> = None;
     let mut last_title = Instant::now() - Duration::from_secs(1);
     let mut ms_avg = 0.0_f64;
     let mut last_stats: Option<FrameStats> = None;
+    // Whether the picture may differ from the one on screen; a paused, untouched scene is not
+    // re-rendered, so a paused demo leaves the CPU idle.
+    let mut dirty = true;
+    let mut last_hover: Option<(f32, f32)> = None;
 
-    while window.is_open() && !window.is_key_down(Key::Escape) {
+    'frames: while window.is_open() {
         // Time, once per frame.
         let now = Instant::now();
         if !paused {
             time += now.duration_since(last_tick).as_secs_f32();
+            dirty = true;
         }
         last_tick = now;
 
-        for key in window.get_keys_pressed(KeyRepeat::No) {
+        let keys: Vec<Key> = pressed.borrow_mut().drain(..).collect();
+        for key in keys {
+            dirty = true;
             match key {
+                Key::Escape => break 'frames,
                 Key::Space => paused = !paused,
                 Key::H if chapter.has_heat_map() => heat = !heat,
                 other => {
@@ -65,6 +91,10 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
             }
         }
         let mouse = window.get_mouse_pos(MouseMode::Discard);
+        if mouse != last_hover {
+            last_hover = mouse;
+            dirty = true;
+        }
         if window.get_mouse_down(MouseButton::Left) {
             if let (Some((x0, y0)), Some((x1, y1))) = (last_mouse, mouse) {
                 if x0 != x1 || y0 != y1 {
@@ -75,6 +105,12 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
         } else {
             last_mouse = None;
         }
+        if !dirty {
+            std::thread::sleep(Duration::from_millis(10));
+            window.update();
+            continue;
+        }
+        dirty = false;
 
         let ctx = FrameContext {
             time,

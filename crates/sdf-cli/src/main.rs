@@ -1,0 +1,37 @@
+//! `sdf`: tools around the sphere-tracing core.
+//!
+//! `sdf trace` marches one ray through a named scene and shows every step.
+
+mod trace;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Tools around the sphere-tracing core.
+#[derive(Parser, Debug)]
+#[command(name = "sdf", version, about = "Tools around the sphere-tracing core")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Trace one ray through a scene and show the march step by step.
+    Trace(trace::TraceArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Trace(args) => trace::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
