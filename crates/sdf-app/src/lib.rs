@@ -37,7 +37,8 @@ pub struct FrameContext {
     pub time: f32,
     /// Draw the heat map of steps per pixel instead of the shaded image.
     pub heat_map: bool,
-    /// Mouse position in pixels (x right, y down), when it is over the window.
+    /// Mouse position in pixels (x right, y down), when it is over the window and has moved
+    /// since the window opened.
     pub mouse: Option<(f32, f32)>,
 }
 

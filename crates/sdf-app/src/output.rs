@@ -57,6 +57,14 @@ pub fn write_atomic(
         w.flush().map_err(|e| err(&e))?;
     }
     tmp.as_file().sync_all().map_err(|e| err(&e))?;
+    // Temporary files are created private (0600); the result is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))
+            .map_err(|e| err(&e))?;
+    }
     tmp.persist(path).map_err(|e| err(&e.error))?;
     Ok(())
 }

@@ -35,7 +35,7 @@ impl InputCallback for KeyQueue {
 
 /// Open the window and run the chapter until ESC or the window is closed.
 pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), String> {
-    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+    if std::env::var_os("DISPLAY").map_or(true, |d| d.is_empty()) {
         return Err(no_display("DISPLAY is not set"));
     }
     let (w, h) = (args.width as usize, args.height as usize);
@@ -66,6 +66,8 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
     // re-rendered, so a paused demo leaves the CPU idle.
     let mut dirty = true;
     let mut last_hover: Option<(f32, f32)> = None;
+    let mut mouse_moved = false;
+    let mut first_frame_done = false;
 
     'frames: while window.is_open() {
         // Time, once per frame.
@@ -92,9 +94,16 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
         }
         let mouse = window.get_mouse_pos(MouseMode::Discard);
         if mouse != last_hover {
+            // minifb reports (0, 0) until the pointer first moves over the window; a chapter
+            // that follows the mouse only hears of it once it has moved.
+            if last_hover.is_some() || first_frame_done {
+                mouse_moved = true;
+            }
             last_hover = mouse;
             dirty = true;
         }
+        first_frame_done = true;
+        let mouse = if mouse_moved { mouse } else { None };
         if window.get_mouse_down(MouseButton::Left) {
             if let (Some((x0, y0)), Some((x1, y1))) = (last_mouse, mouse) {
                 if x0 != x1 || y0 != y1 {

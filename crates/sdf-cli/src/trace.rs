@@ -2,11 +2,11 @@
 
 use clap::Args;
 use glam::Vec3;
-use serde::Serialize;
 use sdf_core::march::march_traced;
 use sdf_core::normals::{gradient, DEFAULT_NORMAL_STEP};
 use sdf_core::scenes::NamedScene;
 use sdf_core::{MarchSettings, NormalMethod, Ray, Sdf};
+use serde::Serialize;
 
 /// Flags of `sdf trace`.
 #[derive(Args, Debug)]
@@ -45,7 +45,9 @@ fn parse_vec3(s: &str) -> Result<Vec3, String> {
     }
     let mut v = [0.0_f32; 3];
     for (slot, part) in v.iter_mut().zip(&parts) {
-        *slot = part.parse().map_err(|_| format!("`{part}` is not a number (in `{s}`)"))?;
+        *slot = part
+            .parse()
+            .map_err(|_| format!("`{part}` is not a number (in `{s}`)"))?;
         if !slot.is_finite() {
             return Err(format!("`{part}` is not a finite number (in `{s}`)"));
         }
@@ -120,13 +122,19 @@ pub fn run(args: &TraceArgs) -> Result<(), String> {
 fn print_table(r: &TraceReport) {
     let [ox, oy, oz] = r.origin;
     let [dx, dy, dz] = r.dir;
-    println!("scene {}  origin ({ox}, {oy}, {oz})  dir ({dx:.6}, {dy:.6}, {dz:.6})", r.scene);
+    println!(
+        "scene {}  origin ({ox}, {oy}, {oz})  dir ({dx:.6}, {dy:.6}, {dz:.6})",
+        r.scene
+    );
     println!("{:>6}  {:>14}  {:>14}", "step", "t", "distance");
     for (i, [t, d]) in r.trace.iter().enumerate() {
         println!("{:>6}  {:>14.6}  {:>14.6e}", i + 1, t, d);
     }
     let [px, py, pz] = r.point;
-    print!("{} after {} steps at t = {:.6}, point ({px:.6}, {py:.6}, {pz:.6})", r.outcome, r.steps, r.t);
+    print!(
+        "{} after {} steps at t = {:.6}, point ({px:.6}, {py:.6}, {pz:.6})",
+        r.outcome, r.steps, r.t
+    );
     if let Some([nx, ny, nz]) = r.normal {
         print!(", normal ({nx:.4}, {ny:.4}, {nz:.4})");
     }
