@@ -218,6 +218,35 @@ proptest! {
     }
 
     #[test]
+    fn box_minus_half_space_is_a_bound_and_exact_inside(
+        b in vec3(0.3, 2.0), axis in 0usize..3, flip in any::<bool>(), cut in 0.1f32..0.9,
+        p in vec3(-4.0, 4.0),
+    ) {
+        // Removing the half-space {s x_axis > c} (c inside the box) from a box leaves a
+        // shorter box, whose distance is known exactly. The half-space's SDF is c - s x.
+        let s = if flip { -1.0f32 } else { 1.0 };
+        let c = (2.0 * cut - 1.0) * b[axis];
+        let remove = c - s * p[axis];
+        let f = f64::from(op_subtract(sd_box(p, b), remove));
+        let (mut lo, mut hi) = ((-b).as_dvec3(), b.as_dvec3());
+        if flip {
+            lo[axis] = f64::from(c) * -1.0;
+        } else {
+            hi[axis] = f64::from(c);
+        }
+        let truth = ref_box(d3(p) - (lo + hi) * 0.5, (hi - lo) * 0.5);
+        let tol = f32_tol(6.0);
+        prop_assert!(f <= truth + tol, "subtraction {f} exceeds the true distance {truth}");
+        if truth.abs() > tol {
+            prop_assert_eq!(f > 0.0, truth > 0.0);
+        }
+        // The result is convex, and inside a convex set the max of the pieces is exact.
+        if truth < -tol {
+            prop_assert!((f - truth).abs() <= tol, "inside: {f} vs {truth}");
+        }
+    }
+
+    #[test]
     fn subtraction_sign_is_set_difference(
         ck in vec3(-1.0, 1.0), cr in vec3(-1.0, 1.0),
         rk in 0.3f32..2.0, rr in 0.3f32..2.0, p in vec3(-3.0, 3.0),
