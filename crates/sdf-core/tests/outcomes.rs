@@ -16,7 +16,7 @@ use common::Rng;
 use common::*;
 use glam::{DVec3, Vec2, Vec3};
 use proptest::prelude::*;
-use sdf_core::analytic::{ray_box, ray_sphere};
+use sdf_core::analytic::{ray_box, ray_plane, ray_sphere};
 use sdf_core::march::{march_2d, march_along, march_traced};
 use sdf_core::operators::{op_smooth_union, op_union};
 use sdf_core::primitives::{sd_box, sd_plane, sd_sphere};
@@ -319,88 +319,116 @@ fn dir3() -> impl Strategy<Value = Vec3> {
     v3(1.0).prop_filter("direction", |v| v.length() > 0.01)
 }
 
+/// Huge coordinates (1e6) and tiny radii (1e-4): nothing non-finite leaks out, and the
+/// bookkeeping is consistent.
+fn check_finite(sc: Scene, o: Vec3, d: Vec3, s: MarchSettings) -> Result<(), TestCaseError> {
+    prop_assert!(s.validate().is_ok());
+    let r = Ray::new(o, d).unwrap();
+    let f = |p: Vec3| sc.eval(p);
+    let res = march(&f, &r, &s);
+    prop_assert!(res.t.is_finite() && res.t >= 0.0, "{res:?}");
+    prop_assert!(res.distance.is_finite(), "{res:?}");
+    prop_assert!(res.steps >= 1 && res.steps <= s.max_steps && res.evals == res.steps);
+    match res.outcome {
+        Outcome::Hit => {
+            prop_assert!(res.distance < s.threshold(res.t), "{res:?}");
+            prop_assert!(res.t <= s.max_distance, "{res:?}");
+        }
+        Outcome::Miss => prop_assert!(res.t >= s.max_distance, "{res:?}"),
+        Outcome::Inside => {
+            prop_assert!(res.steps == 1 && res.t == 0.0, "{res:?}");
+            prop_assert!(res.distance <= -s.epsilon, "{res:?}");
+        }
+        Outcome::StepLimit => {
+            // Either the budget is spent, or the step no longer moves t in f32.
+            let stalled = res.t + res.distance * s.step_factor == res.t;
+            prop_assert!(res.steps == s.max_steps || stalled, "{res:?}");
+        }
+        Outcome::Invalid => prop_assert!(false, "no primitive returns NaN: {res:?}"),
+    }
+    // The 2D march shares the loop: the same holds for a tiny circle far away.
+    let centre = o.truncate() * 0.5;
+    let dir = d.truncate().normalize_or(Vec2::X);
+    let c = march_2d(
+        |p: Vec2| sd_circle(p - centre, 1e-4),
+        o.truncate(),
+        dir,
+        &s,
+        |_, _| {},
+    );
+    prop_assert!(c.t.is_finite() && c.distance.is_finite() && c.steps <= s.max_steps);
+    Ok(())
+}
+
+/// Each outcome's claim holds against the exact distance (moderate coordinates, where f32
+/// resolves epsilon).
+fn check_claims(sc: Scene, o: Vec3, d: Vec3, s: MarchSettings) -> Result<(), TestCaseError> {
+    if sc.exact(DVec3::ZERO).is_none() {
+        return Ok(());
+    }
+    let r = Ray::new(o, d).unwrap();
+    let f = |p: Vec3| sc.eval(p);
+    let res = march(&f, &r, &s);
+    let exact = |t: f32| sc.exact(r.at(t).as_dvec3()).unwrap();
+    // Rounding of the f32 SDF at these coordinates (the scene may be 1e3 in size).
+    let scale = f64::from(o.abs().max_element() + res.t) + 1e3;
+    let tol = f32_tol(scale);
+    let threshold = f64::from(s.threshold(res.t));
+    match res.outcome {
+        Outcome::Hit => {
+            let e = exact(res.t);
+            prop_assert!(e < threshold + tol, "hit {e} from the surface: {res:?}");
+            // After the first step the march cannot have passed into the solid (exact SDF,
+            // step factor <= 1); a first-step hit may start up to epsilon inside.
+            if res.steps > 1 {
+                prop_assert!(e > -tol, "hit {e} inside the solid: {res:?}");
+            }
+        }
+        Outcome::Inside => prop_assert!(exact(0.0) <= -f64::from(s.epsilon) + tol),
+        Outcome::Miss => {
+            // Each sample's ball is empty, so with an exact SDF and step factor <= 1 the
+            // segment [0, t] with t > max_distance has no surface.
+            let t_a = match sc {
+                Scene::Sphere(c, rad) => ray_sphere(&r, c, rad),
+                Scene::Box(c, b) => ray_box(&r, c, b),
+                Scene::Plane(h) => ray_plane(&r, Vec3::Y, -h),
+                _ => None,
+            };
+            if let Some(t_a) = t_a {
+                // SDF rounding, plus the f32 rounding of t_a and of max_distance.
+                let slack = tol + 4.0 * f64::from(f32::EPSILON) * f64::from(s.max_distance);
+                prop_assert!(
+                    f64::from(t_a) >= f64::from(s.max_distance) - slack,
+                    "miss, but surface at {t_a}: {res:?}"
+                );
+            }
+            // A miss starts at least epsilon outside.
+            prop_assert!(exact(0.0) >= f64::from(s.epsilon) - tol);
+        }
+        Outcome::StepLimit => {
+            let stalled = res.t + res.distance * s.step_factor == res.t;
+            prop_assert!(res.steps == s.max_steps || stalled, "{res:?}");
+            // The march has not passed into the solid.
+            prop_assert!(exact(res.t) > -tol, "{res:?}");
+        }
+        Outcome::Invalid => prop_assert!(false, "{res:?}"),
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(pt_config(4000))]
 
-    /// Huge coordinates (1e6) and tiny radii (1e-4): nothing non-finite leaks out, and the
-    /// bookkeeping is consistent.
     #[test]
     fn results_are_finite_for_finite_inputs(
         sc in scene(1e6), o in v3(1e6), d in dir3(), s in settings(),
     ) {
-        prop_assert!(s.validate().is_ok());
-        let r = Ray::new(o, d).unwrap();
-        let f = |p: Vec3| sc.eval(p);
-        let res = march(&f, &r, &s);
-        prop_assert!(res.t.is_finite() && res.t >= 0.0, "{res:?}");
-        prop_assert!(res.distance.is_finite(), "{res:?}");
-        prop_assert!(res.steps >= 1 && res.steps <= s.max_steps && res.evals == res.steps);
-        prop_assert!(res.outcome != Outcome::Invalid, "{res:?}");
-        match res.outcome {
-            Outcome::Hit => prop_assert!(res.distance < s.threshold(res.t) && res.t <= s.max_distance),
-            Outcome::Miss => prop_assert!(res.t > s.max_distance || res.t == s.max_distance),
-            Outcome::Inside => prop_assert!(res.steps == 1 && res.t == 0.0 && res.distance <= -s.epsilon),
-            Outcome::StepLimit => {
-                // Either the budget is spent, or the step no longer moves t in f32.
-                let stalled = res.t + res.distance * s.step_factor == res.t;
-                prop_assert!(res.steps == s.max_steps || stalled, "{res:?}");
-            }
-            Outcome::Invalid => unreachable!(),
-        }
-        // The 2D march shares the loop: the same holds for a circle.
-        let c = march_2d(|p: Vec2| sd_circle(p - o.truncate() * 0.5, 1e-4), o.truncate(), d.truncate().normalize_or(Vec2::X), &s, |_, _| {});
-        prop_assert!(c.t.is_finite() && c.distance.is_finite() && c.steps <= s.max_steps);
+        check_finite(sc, o, d, s)?;
     }
 
-    /// Each outcome's claim holds against the exact distance (moderate coordinates, where
-    /// f32 resolves epsilon).
     #[test]
-    fn outcomes_claim_only_what_holds(
-        sc in scene(5.0), o in v3(10.0), d in dir3(), s in settings(),
-    ) {
-        let Some(_) = sc.exact(DVec3::ZERO) else { return Ok(()); };
-        let r = Ray::new(o, d).unwrap();
-        let f = |p: Vec3| sc.eval(p);
-        let res = march(&f, &r, &s);
-        let exact = |t: f32| sc.exact(r.at(t).as_dvec3()).unwrap();
-        // Rounding of the f32 SDF at these coordinates (the scene may be 1e3 in size).
-        let scale = f64::from(o.abs().max_element() + res.t) + 1e3;
-        let tol = f32_tol(scale);
-        match res.outcome {
-            Outcome::Hit => {
-                let e = exact(res.t);
-                prop_assert!(e < f64::from(s.threshold(res.t)) + tol, "hit {e} from the surface: {res:?}");
-                // After the first step the march cannot have passed into the solid (exact SDF,
-                // step factor <= 1); a first-step hit may start up to epsilon inside.
-                if res.steps > 1 {
-                    prop_assert!(e > -tol, "hit {e} inside the solid: {res:?}");
-                }
-            }
-            Outcome::Inside => prop_assert!(exact(0.0) <= -f64::from(s.epsilon) + tol),
-            Outcome::Miss => {
-                // Each sample's ball is empty, so the ray has no surface before t; with an
-                // exact SDF and step factor <= 1 that covers [0, t] with t > max_distance.
-                let t_a = match sc {
-                    Scene::Sphere(c, rad) => ray_sphere(&r, c, rad),
-                    Scene::Box(c, b) => ray_box(&r, c, b),
-                    Scene::Plane(h) => sdf_core::analytic::ray_plane(&r, Vec3::Y, -h),
-                    _ => None,
-                };
-                if let Some(t_a) = t_a {
-                    // SDF rounding, plus the f32 rounding of t_a and of max_distance.
-                    let slack = tol + 4.0 * f64::from(f32::EPSILON) * f64::from(s.max_distance);
-                    prop_assert!(f64::from(t_a) >= f64::from(s.max_distance) - slack, "miss, but surface at {t_a}: {res:?}");
-                }
-                // A miss starts at least epsilon outside.
-                prop_assert!(exact(0.0) >= f64::from(s.epsilon) - tol);
-            }
-            Outcome::StepLimit => {
-                prop_assert!(res.steps == s.max_steps || res.t + res.distance * s.step_factor == res.t);
-                // The march has not passed into the solid.
-                prop_assert!(exact(res.t) > -tol, "{res:?}");
-            }
-            Outcome::Invalid => prop_assert!(false, "{res:?}"),
-        }
+    fn outcomes_claim_only_what_holds(sc in scene(5.0), o in v3(10.0), d in dir3(), s in settings()) {
+        check_claims(sc, o, d, s)?;
     }
 }
 

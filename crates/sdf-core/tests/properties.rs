@@ -361,7 +361,9 @@ proptest! {
 
     #[test]
     #[ignore = "bug: sd_ellipsoid is not 1-Lipschitz (see ellipsoid_is_lipschitz)"]
-    fn ellipsoid_is_lipschitz_everywhere(r in vec3(0.1, 3.0), a in vec3(-5.0, 5.0), d in offset3()) {
+    fn ellipsoid_is_lipschitz_everywhere(
+        r in vec3(0.1, 3.0), a in vec3(-5.0, 5.0), d in offset3(),
+    ) {
         let b = a + d;
         lipschitz(sd_ellipsoid(a, r), sd_ellipsoid(b, r), d3(a), d3(b), scale_of(&[a, b, r]))?;
     }

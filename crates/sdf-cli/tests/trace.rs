@@ -1,0 +1,151 @@
+//! `sdf trace` against answers known in closed form.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sdf");
+
+fn trace_json(args: &[&str]) -> Value {
+    let mut all = vec!["trace", "--json"];
+    all.extend_from_slice(args);
+    let out = Command::new(BIN).args(&all).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap()
+}
+
+#[test]
+fn sphere_head_on_hits_at_four_in_two_steps() {
+    let j = trace_json(&["--scene", "sphere", "--origin", "0,0,-5", "--dir", "0,0,1"]);
+    assert_eq!(j["outcome"], "hit");
+    assert!((f(&j["t"]) - 4.0).abs() < 1e-3);
+    // Exact SDF, step factor 1: the first step lands on the surface.
+    assert_eq!(j["steps"], 2);
+    assert_eq!(j["trace"].as_array().unwrap().len(), 2);
+    let n = j["normal"].as_array().unwrap();
+    assert!((f(&n[2]) + 1.0).abs() < 1e-3, "normal {n:?}");
+    let p = j["point"].as_array().unwrap();
+    assert!((f(&p[2]) + 1.0).abs() < 1e-3);
+}
+
+#[test]
+fn plane_at_45_degrees_hits_at_sqrt2_and_direction_is_normalised() {
+    let j = trace_json(&["--scene", "plane", "--origin", "0,1,0", "--dir", "0,-3,3"]);
+    assert_eq!(j["outcome"], "hit");
+    let eps = 1e-3;
+    // t within epsilon / |n·d| of the analytic sqrt(2).
+    assert!(
+        (f(&j["t"]) - 2f64.sqrt()).abs() <= eps / 0.5f64.sqrt() + 1e-6,
+        "t = {}",
+        j["t"]
+    );
+    let d = j["dir"].as_array().unwrap();
+    assert!((f(&d[1]) + 0.5f64.sqrt()).abs() < 1e-6);
+    // Each step shrinks the distance by (1 - sin 45°): d_k = (1 - 0.7071)^k.
+    let trace = j["trace"].as_array().unwrap();
+    for (k, step) in trace.iter().enumerate() {
+        let expected = (1.0 - 0.5f64.sqrt()).powi(k as i32);
+        assert!((f(&step[1]) - expected).abs() < 1e-5, "step {k}: {step:?}");
+    }
+}
+
+#[test]
+fn miss_step_limit_and_inside_are_reported() {
+    let j = trace_json(&["--scene", "sphere", "--origin", "0,2,-5", "--dir", "0,0,1"]);
+    assert_eq!(j["outcome"], "miss");
+    assert!(j["normal"].is_null());
+    let j = trace_json(&[
+        "--scene",
+        "plane",
+        "--origin",
+        "0,1,0",
+        "--dir",
+        "0,-0.01,1",
+        "--max-steps",
+        "10",
+    ]);
+    assert_eq!(j["outcome"], "step_limit");
+    assert_eq!(j["steps"], 10);
+    let j = trace_json(&["--scene", "box", "--origin", "0,0,0", "--dir", "1,0,0"]);
+    assert_eq!(j["outcome"], "inside");
+    assert!((f(&j["distance"]) + 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn torus_and_cylinder_known_hits() {
+    // Down the y axis onto the torus tube at x = 1: top of the tube at y = 0.25.
+    let j = trace_json(&["--scene", "torus", "--origin", "1,3,0", "--dir", "0,-1,0"]);
+    assert_eq!(j["outcome"], "hit");
+    assert!((f(&j["t"]) - 2.75).abs() < 1e-3);
+    let j = trace_json(&[
+        "--scene", "cylinder", "--origin", "-4,7,0", "--dir", "1,0,0",
+    ]);
+    assert!((f(&j["t"]) - 3.0).abs() < 1e-3);
+    let j = trace_json(&[
+        "--scene",
+        "basic-objects",
+        "--origin",
+        "-2.3,5,0.6",
+        "--dir",
+        "0,-1,0",
+    ]);
+    assert_eq!(j["outcome"], "hit");
+    assert_eq!(j["material"], 2, "the sphere's material");
+    assert!((f(&j["t"]) - 3.0).abs() < 1e-3);
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    for args in [
+        &["--scene", "sphere", "--origin", "0,0,-5", "--dir", "0,0,0"][..],
+        &[
+            "--scene", "sphere", "--origin", "0,0,-5", "--dir", "0,nan,1",
+        ],
+        &[
+            "--scene", "sphere", "--origin", "inf,0,-5", "--dir", "0,0,1",
+        ],
+        &["--scene", "sphere", "--origin", "0,0", "--dir", "0,0,1"],
+        &["--scene", "teapot", "--origin", "0,0,-5", "--dir", "0,0,1"],
+        &[
+            "--scene",
+            "sphere",
+            "--origin",
+            "0,0,-5",
+            "--dir",
+            "0,0,1",
+            "--epsilon",
+            "0",
+        ],
+    ] {
+        let mut all = vec!["trace"];
+        all.extend_from_slice(args);
+        let out = Command::new(BIN).args(&all).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("error") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn table_lists_every_step() {
+    let out = Command::new(BIN)
+        .args([
+            "trace", "--scene", "sphere", "--origin", "0,0,-5", "--dir", "0,0.1,1",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("step") && text.contains("distance"));
+    assert!(text.lines().any(|l| l.starts_with("hit after")), "{text}");
+}
