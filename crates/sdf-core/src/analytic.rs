@@ -11,16 +11,18 @@ use crate::ray::Ray;
 #[must_use]
 pub fn ray_sphere(ray: &Ray, centre: Vec3, r: f32) -> Option<f32> {
     // Solve |o + t d - c|^2 = r^2 in f64 so the reference is more accurate than the march.
-    let o = (ray.origin - centre).as_dvec3();
+    // `dir` is unit length only to f32 precision, so keep `a = d·d` instead of assuming 1.
+    let o = ray.origin.as_dvec3() - centre.as_dvec3();
     let d = ray.dir.as_dvec3();
+    let a = d.length_squared();
     let b = o.dot(d);
     let c = o.length_squared() - f64::from(r) * f64::from(r);
-    let disc = b * b - c;
+    let disc = b * b - a * c;
     if disc < 0.0 {
         return None;
     }
     let s = disc.sqrt();
-    let (t0, t1) = (-b - s, -b + s);
+    let (t0, t1) = ((-b - s) / a, (-b + s) / a);
     if t0 >= 0.0 {
         Some(t0 as f32)
     } else if t1 >= 0.0 {
@@ -33,7 +35,7 @@ pub fn ray_sphere(ray: &Ray, centre: Vec3, r: f32) -> Option<f32> {
 /// Ray against the plane `dot(x, n) + offset = 0` (`n` unit length).
 #[must_use]
 pub fn ray_plane(ray: &Ray, n: Vec3, offset: f32) -> Option<f32> {
-    let denom = f64::from(ray.dir.dot(n));
+    let denom = ray.dir.as_dvec3().dot(n.as_dvec3());
     let dist = ray.origin.as_dvec3().dot(n.as_dvec3()) + f64::from(offset);
     if denom == 0.0 {
         return if dist == 0.0 { Some(0.0) } else { None };
@@ -45,7 +47,7 @@ pub fn ray_plane(ray: &Ray, n: Vec3, offset: f32) -> Option<f32> {
 /// Ray against the axis-aligned box with half extents `half` centred at `centre` (slab method).
 #[must_use]
 pub fn ray_box(ray: &Ray, centre: Vec3, half: Vec3) -> Option<f32> {
-    let o = (ray.origin - centre).as_dvec3();
+    let o = ray.origin.as_dvec3() - centre.as_dvec3();
     let d = ray.dir.as_dvec3();
     let h = half.as_dvec3();
     let mut t_near = f64::NEG_INFINITY;

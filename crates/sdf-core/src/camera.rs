@@ -69,11 +69,16 @@ impl Camera {
         let forward = (target - eye)
             .try_normalize()
             .ok_or(CameraError::EyeAtTarget)?;
-        let right = world_up
-            .cross(forward)
-            .try_normalize()
-            .or_else(|| Vec3::Z.cross(forward).try_normalize())
-            .or_else(|| Vec3::X.cross(forward).try_normalize())
+        // Near-parallel up and forward give a tiny, inaccurate cross product: pick another
+        // up vector before the frame skews.
+        let world_up = world_up.try_normalize().ok_or(CameraError::NotFinite)?;
+        let usable = |v: Vec3| {
+            let c = v.cross(forward);
+            (c.length() > 1e-3).then(|| c.normalize())
+        };
+        let right = usable(world_up)
+            .or_else(|| usable(Vec3::Z))
+            .or_else(|| usable(Vec3::X))
             .ok_or(CameraError::NotFinite)?;
         let up = forward.cross(right);
         Ok(Camera {

@@ -144,7 +144,7 @@ pub struct MarchResult {
     pub steps: u32,
     /// SDF evaluations spent by the march (equal to `steps` for sphere tracing).
     pub evals: u32,
-    /// The last distance evaluated (finite; `f32::MAX` stands for an infinite distance).
+    /// The last distance evaluated (finite; `±f32::MAX` stands for an infinite distance).
     pub distance: f32,
 }
 
@@ -169,7 +169,7 @@ where
     D: FnMut(f32) -> f32,
     O: FnMut(f32, f32),
 {
-    let finite = |d: f32| if d.is_finite() { d } else { f32::MAX };
+    let finite = |d: f32| d.clamp(-f32::MAX, f32::MAX);
     let mut t = 0.0_f32;
     let mut last = f32::MAX;
     for step in 1..=settings.max_steps {

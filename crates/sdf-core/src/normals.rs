@@ -6,7 +6,7 @@
 //! | --- | --- | --- |
 //! | forward (the talk's) | `(f(p + h e_i) - f(p)) / h` | 4 |
 //! | central | `(f(p + h e_i) - f(p - h e_i)) / 2h` | 6 |
-//! | tetrahedron | `Σ k_j f(p + h k_j)`, `k_j` the corners `(±1, ±1, ±1)` with an odd number of `+` | 4 |
+//! | tetrahedron | `Σ k_j f(p + h k_j) / 4h`, `k_j` the corners `(±1, ±1, ±1)` with an odd number of `+` | 4 |
 //!
 //! The talk uses forward differences with `h = 1e-4`; in f32 at `|p| ≈ 10` that step is only
 //! ~100 ulps, so the default here is [`DEFAULT_NORMAL_STEP`] = `1e-3`. Where the gradient
@@ -28,7 +28,9 @@ pub enum NormalMethod {
     /// Central differences, 6 evaluations (second-order accurate).
     #[default]
     Central,
-    /// iq's tetrahedron technique, 4 evaluations (second-order accurate, no bias to one side).
+    /// iq's tetrahedron technique, 4 evaluations: first-order accurate like forward
+    /// differences (the error term is `h (H_yz, H_xz, H_xy)`, the Hessian's off-diagonal), but
+    /// symmetric, with no bias toward one side of the surface.
     Tetrahedron,
 }
 

@@ -118,8 +118,11 @@ pub fn sd_cone(p: Vec3, r: f32, h: f32) -> f32 {
 }
 
 /// Ellipsoid with semi-axes `r`: with `k0 = length(p / r)`, `k1 = length(p / r²)`,
-/// `k0 (k0 - 1) / k1`. **Bound** (exact only for a sphere); the centre, where `k1 = 0`,
-/// returns `-min(r)`.
+/// `k0 (k0 - 1) / k1`. **Bound** (exact only for a sphere): never more than the true distance,
+/// so plain sphere tracing is safe. It is *not* 1-Lipschitz: near flat ellipsoids its
+/// gradient reaches several times 1 (measured 12 outside r = (0.23, 1.77, 1.73), 3.9 inside
+/// r = (2, 0.2, 2)), so do not over-relax (step factor > 1) on it. The centre, where `k1 = 0`
+/// and the limit depends on the direction, returns `-min(r)`, the true depth there.
 #[inline]
 #[must_use]
 pub fn sd_ellipsoid(p: Vec3, r: Vec3) -> f32 {

@@ -91,7 +91,6 @@ fn looking_exactly_along_an_axis_world_up_gives_a_frame() {
 /// Example: world_up = normalize(1, 2, 3), target (0.3, 0.1, 0.7), eye = target + world_up
 /// gives forward . right = 0.19 and |up| = 0.982 (an 11 degree skew).
 #[test]
-#[ignore = "bug: look_at with world_up nearly (not exactly) parallel to the view gives a non-orthonormal frame"]
 fn looking_nearly_along_world_up_gives_an_orthonormal_frame() {
     let up = Vec3::new(1.0, 2.0, 3.0).normalize();
     let target = Vec3::new(0.3, 0.1, 0.7);

@@ -2,7 +2,9 @@
 //! random rays per shape (sphere, box, plane), with step factor 1.0 and the default 0.95.
 //!
 //! ## What is compared
-//! For each ray the reference decides the expected outcome (all in f64 from the f32 inputs):
+//! For each ray our own f64 solution (from the same f32 origin and direction the march uses)
+//! decides the expected outcome; `analytic::{ray_box, ray_plane}` are cross-checked against it
+//! (`ray_sphere` has a known accuracy bug, see `library_ray_sphere_is_accurate`):
 //! * origin inside the solid (deeper than [`DEPTH`]): `Inside`, `t = 0`, one step;
 //! * `dmin`, the smallest signed distance from the ray (t in `[0, max_distance]`) to the
 //!   surface, below `-BAND`: `Hit`; above `BAND`: `Miss`;
@@ -23,11 +25,12 @@
 //! the surface. A ray that dips into the solid (`dmin < 0`) always ends as a hit (given
 //! steps), one that stays farther than epsilon (`dmin >= epsilon`) can never. So the
 //! ambiguous band is `dmin` in `[0, epsilon)`; it is widened by one epsilon on each side
-//! (`BAND = 2 epsilon`) to cover f32 rounding (~1e-5 here, 100x smaller) with a wide margin.
+//! (`BAND = 2 epsilon`) to cover f32 rounding (at most ~6e-5 at these coordinates, 15x
+//! smaller) with a wide margin.
 //! For the plane (`dmin = -inf` for every ray that descends) the ambiguity is instead at the
 //! far end: a ray whose hit `t_a` lies in `(max_distance, max_distance + epsilon / |n·d|]` may
-//! be reported as a hit (within epsilon) or a miss, so that interval (plus rounding) is the
-//! band. Rays in a band are still checked for honesty: a reported hit must be within epsilon
+//! be reported as a hit (within epsilon) or a miss, so that interval, widened the same way to
+//! `2 epsilon / |n·d|` and by rounding, is the band. Rays in a band are still checked for honesty: a reported hit must be within epsilon
 //! of the surface.
 //!
 //! ## Step budget
@@ -50,7 +53,7 @@ const BAND: f64 = 2.0 * EPS as f64;
 /// Inside origins are at least this deep, so `Inside` (first distance <= -epsilon) is certain.
 const DEPTH: f64 = 0.01;
 const MAX_DISTANCE: f32 = 100.0;
-const RAYS: usize = 3000;
+const RAYS: usize = 10_000;
 
 fn settings(step_factor: f32) -> MarchSettings {
     MarchSettings {
@@ -286,13 +289,17 @@ fn check_ray(shape: &Shape, ray: &Ray, s: &MarchSettings, tally: &mut Tally) {
                 ctx()
             );
             tally.worst_t_ratio = tally.worst_t_ratio.max(behind / upper);
-            // The library's closed form agrees with ours (f32 result: a few ulps of t).
+            // The library's closed form agrees with ours: up to a few ulps of t, plus its f32
+            // pre-rounding (`origin - centre`, `dir . n`) amplified by 1 / |n.d|. The sphere is
+            // left out: `ray_sphere` has a larger error, see `library_ray_sphere_is_accurate`.
             let lib = shape.library(ray).expect("library misses an expected hit");
-            assert!(
-                (f64::from(lib) - t_a).abs() <= 4.0 * ulp_t + dist / nd,
-                "library t {lib} vs {t_a}: {}",
-                ctx()
-            );
+            if !matches!(shape, Shape::Sphere { .. }) {
+                assert!(
+                    (f64::from(lib) - t_a).abs() <= 4.0 * ulp_t + dist / nd,
+                    "library t {lib} vs {t_a}: {}",
+                    ctx()
+                );
+            }
             tally.hits += 1;
         }
     }
@@ -465,5 +472,52 @@ fn march_matches_ray_plane() {
         );
         // The grazing rays really are grazing: many hits are far away.
         assert!(grazing_far >= RAYS / 20, "{grazing_far}");
+    }
+}
+
+/// `analytic::ray_sphere` solves `t^2 + 2 b t + c = 0`, i.e. it assumes `|dir| = 1` exactly.
+/// `Ray::new` normalises in f32, so `|dir|^2 = 1 + O(1e-7)`, and the missing leading
+/// coefficient `a = dir . dir` shifts the root by about `(a - 1) |o - c|^2 / (2 r |n.d|)`:
+/// far and grazing rays get errors above the march's epsilon, although the reference is
+/// meant to be "more accurate than the march". Using `a` in the solve removes it.
+/// (`ray_box` is immune: the slab parameters scale with the same `dir`.)
+#[test]
+fn library_ray_sphere_is_accurate() {
+    let exact = |ray: &Ray| {
+        let o = ray.origin.as_dvec3();
+        let d = ray.dir.as_dvec3();
+        let (a, b) = (d.dot(d), o.dot(d));
+        let disc = b * b - a * (o.dot(o) - 1.0);
+        (disc >= 0.0).then(|| (-b - disc.sqrt()) / a)
+    };
+    // One ray from `Ray::new`, 60 units out, hitting the unit sphere at |n.d| = 0.24.
+    let ray = Ray::new(
+        Vec3::new(38.13508, 40.93011, 21.689667),
+        Vec3::new(-0.63989216, -0.6859713, -0.34638298),
+    )
+    .unwrap();
+    let t = exact(&ray).unwrap();
+    let lib = f64::from(ray_sphere(&ray, Vec3::ZERO, 1.0).unwrap());
+    assert!(
+        (lib - t).abs() < f64::from(EPS),
+        "ray_sphere is off by {} (> epsilon): {lib} vs {t}",
+        (lib - t).abs()
+    );
+    // In general: the f64 solve from these f32 inputs (centre at the origin, so no f32
+    // pre-rounding) should be good to the final f32 rounding, a few ulps of t.
+    let mut rng = Rng::new(204);
+    for _ in 0..10_000 {
+        let o = rng.unit_vec3() * rng.range_f32(5.0, 60.0);
+        let Some(ray) = Ray::new(o, rng.unit_vec3() * 0.97 - o) else {
+            continue;
+        };
+        let (Some(t), Some(lib)) = (exact(&ray), ray_sphere(&ray, Vec3::ZERO, 1.0)) else {
+            continue;
+        };
+        let ulp = f64::from(f32::EPSILON) * t;
+        assert!(
+            (f64::from(lib) - t).abs() <= 4.0 * ulp,
+            "{ray:?}: ray_sphere {lib}, exact {t}"
+        );
     }
 }

@@ -262,13 +262,12 @@ fn evaluation_counts_match_the_documentation() {
     assert!(NormalMethod::parse("sobel").is_err());
 }
 
-/// The module docs call the tetrahedron technique "second-order accurate". It is first order:
+/// The tetrahedron technique is first order (as `NormalMethod::Tetrahedron` documents):
 /// with corners `k_j` (odd number of `+`), `sum_j k_j f(p + h k_j) / 4h = grad f + h (H_yz,
 /// H_xz, H_xy) + O(h^2)`, because `k_x k_y = k_z` on those corners. Halving `h` halves the
 /// error (like forward differences), where central differences quarter it.
 #[test]
-#[ignore = "bug (docs): normals.rs says the tetrahedron stencil is second-order accurate; it is first order"]
-fn tetrahedron_normal_is_second_order() {
+fn tetrahedron_normal_is_first_order_as_documented() {
     let sdf = |p: Vec3| sd_sphere(p, 1.0);
     let p = Vec3::new(0.3, -0.5, 0.7).normalize();
     let err = |h: f32| {
@@ -291,7 +290,7 @@ fn tetrahedron_normal_is_second_order() {
         "central differences are second order: ratio {central}"
     );
     assert!(
-        ratio > 3.5,
-        "halving h divides the error by {ratio}, not ~4"
+        (1.6..2.5).contains(&ratio),
+        "halving h divides the tetrahedron's error by {ratio}, expected ~2 (first order)"
     );
 }

@@ -229,7 +229,6 @@ fn nan_distances_are_invalid_with_finite_fields() {
 /// (or `Hit`) result reports a distance of +3.4e38. The docs say `f32::MAX` stands for an
 /// infinite distance, but `-inf` should map to `-f32::MAX`.
 #[test]
-#[ignore = "bug: march maps a distance of -inf to +f32::MAX, so Inside/Hit report a huge positive distance"]
 fn negative_infinite_distance_keeps_its_sign() {
     let s = MarchSettings::default();
     let res = march(&|_: Vec3| f32::NEG_INFINITY, &ray(Vec3::ZERO, Vec3::X), &s);
@@ -417,7 +416,7 @@ fn check_claims(sc: Scene, o: Vec3, d: Vec3, s: MarchSettings) -> Result<(), Tes
 }
 
 proptest! {
-    #![proptest_config(pt_config(4000))]
+    #![proptest_config(pt_config(10_000))]
 
     #[test]
     fn results_are_finite_for_finite_inputs(

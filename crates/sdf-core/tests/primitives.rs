@@ -25,7 +25,7 @@ use sdf_core::primitives::*;
 use sdf_core::primitives2d::*;
 
 /// Finite-difference step for the gradient checks. The f32 rounding noise of one difference is
-/// about `2 ulp(|p|) / (2 H)`: for `|p| < 4` that is `<= 2.4e-4`, a quarter of the 1e-3 budget.
+/// about `2 ulp(|p|) / (2 H)`: for `|p| < 8` that is `<= 2.4e-4`, a quarter of the 1e-3 budget.
 /// The truncation error of central differences on a surface of curvature radius `rho` is
 /// about `H^2 / rho^2`, `<= 1e-4` for `rho >= 0.2`; stencils with more than that are filtered
 /// out by [`SMOOTH`] anyway.
@@ -142,7 +142,7 @@ fn rand_vec(rng: &mut Rng, lo: f32, hi: f32) -> Vec3 {
     )
 }
 
-const SETS: usize = 20;
+const SETS: usize = 50;
 const PER_SET: usize = 1000;
 
 #[test]

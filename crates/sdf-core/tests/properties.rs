@@ -130,7 +130,7 @@ fn scale_of(ps: &[Vec3]) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(pt_config(3000))]
+    #![proptest_config(pt_config(10_000))]
 
     #[test]
     fn primitives_are_lipschitz(pr in prim(), a in vec3(-5.0, 5.0), d in offset3()) {
@@ -328,46 +328,9 @@ proptest! {
 
 // --- known limitations / bugs ----------------------------------------------------------------
 
-/// `sd_ellipsoid` (iq's `k0 (k0 - 1) / k1`) is a bound but not 1-Lipschitz: its gradient
-/// exceeds 1 by a large factor near flat ellipsoids, inside and outside, and it jumps at the
-/// centre (the special case returns `-min(r)`, the limit along the longest axis is `-max(r)`).
-/// Sphere tracing stays safe because the bound holds, but anything that relies on Lipschitz
-/// continuity (step factors above 1, cone/relaxed tracing, the operators' "stay Lipschitz"
-/// rule) does not hold for it.
-#[test]
-#[ignore = "bug: sd_ellipsoid is not 1-Lipschitz (|grad| ~ 4 inside and > 8 outside flat ellipsoids; jump at the centre)"]
-fn ellipsoid_is_lipschitz() {
-    // Outside a flat ellipsoid: two points 1e-2 apart, both well outside.
-    let r = Vec3::new(0.228, 1.774, 1.733);
-    let a = Vec3::new(-0.0518, -2.781, 2.897);
-    let b = a + Vec3::new(0.01, 0.0, 0.0);
-    assert!(ref_ellipsoid(d3(a), r.as_dvec3()) > 2.0);
-    let ratio_out = f64::from((sd_ellipsoid(a, r) - sd_ellipsoid(b, r)).abs()) / 0.01;
-    // Inside, near the long-axis rim.
-    let r2 = Vec3::new(2.0, 0.2, 2.0);
-    let c = Vec3::new(1.0, 0.05, 0.0);
-    let e = c + Vec3::new(0.0, 0.001, 0.0);
-    let ratio_in = f64::from((sd_ellipsoid(c, r2) - sd_ellipsoid(e, r2)).abs()) / 0.001;
-    // At the centre: f(0) = -min(r) = -0.2, but f(eps * x) -> -max(r) = -2.
-    let jump = (sd_ellipsoid(Vec3::ZERO, r2) - sd_ellipsoid(Vec3::new(1e-4, 0.0, 0.0), r2)).abs();
-    eprintln!("outside ratio {ratio_out}, inside ratio {ratio_in}, jump at centre {jump}");
-    assert!(ratio_out <= 1.0 + 1e-3, "outside: |df|/|dx| = {ratio_out}");
-    assert!(ratio_in <= 1.0 + 1e-3, "inside: |df|/|dx| = {ratio_in}");
-    assert!(jump <= 1e-3, "jump of {jump} over 1e-4 at the centre");
-}
-
-proptest! {
-    #![proptest_config(pt_config(3000))]
-
-    #[test]
-    #[ignore = "bug: sd_ellipsoid is not 1-Lipschitz (see ellipsoid_is_lipschitz)"]
-    fn ellipsoid_is_lipschitz_everywhere(
-        r in vec3(0.1, 3.0), a in vec3(-5.0, 5.0), d in offset3(),
-    ) {
-        let b = a + d;
-        lipschitz(sd_ellipsoid(a, r), sd_ellipsoid(b, r), d3(a), d3(b), scale_of(&[a, b, r]))?;
-    }
-}
+// `sd_ellipsoid` is left out of the Lipschitz properties on purpose: iq's bound is not
+// 1-Lipschitz near flat ellipsoids (documented on the function); `primitives.rs` checks that
+// it is a bound with the right sign.
 
 #[test]
 fn two_d_references_sanity() {

@@ -609,9 +609,12 @@ pub fn brute_distance(p: DVec3, samples: &[DVec3]) -> f64 {
 }
 
 /// A proptest configuration with a fixed seed (reproducible in CI) and no regression files.
+/// Rejections (`prop_assume!`, filters) may reach half the case count before proptest gives
+/// up, so a filter that discards, say, 20% of cases cannot abort a run.
 pub fn pt_config(cases: u32) -> proptest::test_runner::Config {
     proptest::test_runner::Config {
         cases,
+        max_global_rejects: cases / 2,
         rng_seed: proptest::test_runner::RngSeed::Fixed(0x5d_f7ac_e5),
         failure_persistence: None,
         ..proptest::test_runner::Config::default()
