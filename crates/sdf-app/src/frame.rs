@@ -93,6 +93,15 @@ pub fn render_shader<S: PixelShader>(frame: &mut Frame, shader: &S, heat_map: bo
         .reduce(Counters::default, Counters::merge)
 }
 
+/// Render `scene` into `frame` by its render plan (see [`sdf_core::render`]).
+pub fn render_scene<S: sdf_core::Sdf>(
+    frame: &mut Frame,
+    scene: &sdf_core::scene::Scene<S>,
+    heat_map: bool,
+) -> Counters {
+    render_shader(frame, &sdf_core::render::SceneShader::new(scene), heat_map)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

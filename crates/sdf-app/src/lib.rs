@@ -21,7 +21,7 @@ pub mod stats;
 pub mod window;
 
 pub use args::CommonArgs;
-pub use frame::{render_shader, Frame};
+pub use frame::{render_scene, render_shader, Frame};
 pub use minifb::Key;
 pub use sdf_core::shading::PixelShader;
 pub use sdf_core::Counters;

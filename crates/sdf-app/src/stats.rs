@@ -24,6 +24,10 @@ pub struct FrameStats {
     pub reflection_rays: u64,
     /// All SDF evaluations.
     pub sdf_evals: u64,
+    /// SDF evaluations spent on shadow rays.
+    pub shadow_evals: u64,
+    /// SDF evaluations spent on reflection rays.
+    pub reflection_evals: u64,
     /// Mean primary steps per primary ray.
     pub steps_mean: f64,
     /// Largest primary step count of one pixel.
@@ -65,6 +69,8 @@ impl FrameStats {
             shadow_rays: c.shadow_rays,
             reflection_rays: c.reflection_rays,
             sdf_evals: c.sdf_evals,
+            shadow_evals: c.shadow_evals,
+            reflection_evals: c.reflection_evals,
             steps_mean: c.steps_mean(),
             steps_max: c.primary_steps_max,
             hits: c.hits,

@@ -16,6 +16,10 @@ pub struct Counters {
     pub reflection_rays: u64,
     /// Every SDF evaluation: marches, normals, shadows, reflections.
     pub sdf_evals: u64,
+    /// The part of `sdf_evals` spent on shadow rays.
+    pub shadow_evals: u64,
+    /// The part of `sdf_evals` spent on reflection rays (their marches, normals, materials).
+    pub reflection_evals: u64,
     /// Steps of primary marches (the heat map shows these per pixel).
     pub primary_steps: u64,
     /// Largest primary step count of one pixel.
@@ -55,6 +59,8 @@ impl Counters {
         self.shadow_rays += o.shadow_rays;
         self.reflection_rays += o.reflection_rays;
         self.sdf_evals += o.sdf_evals;
+        self.shadow_evals += o.shadow_evals;
+        self.reflection_evals += o.reflection_evals;
         self.primary_steps += o.primary_steps;
         self.primary_steps_max = self.primary_steps_max.max(o.primary_steps_max);
         self.hits += o.hits;

@@ -8,7 +8,11 @@
 //! | [`primitives2d`], [`march`] (`march_2d`) | ③ Grundlagen in 2D |
 //! | [`ray`], [`camera`] | ④ Schritt nach 3D: the ray `ro + t * rd`, matrix-free projection |
 //! | [`march`], [`sdf`], [`primitives`], [`normals`] | ⑤ Kernalgorithmus & Objektdefinitionen |
-//! | [`operators`] | ⑧ Boolesche Operationen |
+//! | [`scene`], [`lighting`] | ⑥ Beleuchtungsmodelle: the scene model, Lambert, Blinn-Phong, PBR |
+//! | [`shadows`] | ⑦ Licht & Schatten: hard and soft shadows |
+//! | [`render`] | the render plan: only the effects a scene asks for |
+//! | [`post`] | fog, vignette (post effects) |
+//! | [`operators`] | ⑧ Boolesche Operationen, domain repetition (the mirror room) |
 //! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
 //! | [`analytic`] | closed-form intersections the tests and the accuracy tool compare against |
 //!
@@ -21,15 +25,20 @@
 pub mod analytic;
 pub mod camera;
 pub mod counters;
+pub mod lighting;
 pub mod march;
 pub mod normals;
 pub mod operators;
+pub mod post;
 pub mod primitives;
 pub mod primitives2d;
 pub mod ray;
+pub mod render;
+pub mod scene;
 pub mod scenes;
 pub mod sdf;
 pub mod shading;
+pub mod shadows;
 
 pub use camera::{Camera, CameraError, OrbitCamera};
 pub use counters::Counters;

@@ -3,7 +3,10 @@
 //! The operators work on plain `f32` distances, so they serve 2D and 3D alike. hg_sdf's rule
 //! applies: stay Lipschitz. `min` of two exact SDFs is exact outside both shapes and a bound
 //! inside; `max` (intersection, subtraction) is only a bound in general. The march stays safe
-//! with bounds; it just takes more steps near the removed parts.
+//! with bounds; it just takes more steps near the removed parts. Domain operators (`op_repeat`)
+//! transform the point instead of the distance.
+
+use glam::Vec3;
 
 /// Union `A ∪ B`: `min(a, b)`. Exact outside both shapes, a bound inside.
 #[inline]
@@ -43,6 +46,37 @@ pub fn op_smooth_union(a: f32, b: f32, k: f32) -> f32 {
     a.min(b) - h * h * k * 0.25
 }
 
+/// Infinite domain repetition: fold `p` into the cell of size `period` around the origin,
+/// `p - period · round(p / period)`. A shape evaluated at the result repeats forever. The
+/// distance stays a bound as long as the shape fits inside half a cell (it only sees the
+/// nearest copy). A zero period component leaves that axis unrepeated.
+#[inline]
+#[must_use]
+pub fn op_repeat(p: Vec3, period: Vec3) -> Vec3 {
+    let safe = Vec3::select(period.cmpgt(Vec3::ZERO), period, Vec3::ONE);
+    let folded = p - safe * (p / safe).round();
+    Vec3::select(period.cmpgt(Vec3::ZERO), folded, p)
+}
+
+/// The cell index `op_repeat` folded `p` into: `round(p / period)` (0 on unrepeated axes).
+#[inline]
+#[must_use]
+pub fn repeat_cell(p: Vec3, period: Vec3) -> Vec3 {
+    let safe = Vec3::select(period.cmpgt(Vec3::ZERO), period, Vec3::ONE);
+    Vec3::select(period.cmpgt(Vec3::ZERO), (p / safe).round(), Vec3::ZERO)
+}
+
+/// Limited repetition: copies only in cells `-limit ..= limit` on each axis,
+/// `p - period · clamp(round(p / period), -limit, limit)`. A bound under the same condition
+/// as [`op_repeat`].
+#[inline]
+#[must_use]
+pub fn op_repeat_limited(p: Vec3, period: Vec3, limit: Vec3) -> Vec3 {
+    let safe = Vec3::select(period.cmpgt(Vec3::ZERO), period, Vec3::ONE);
+    let cell = (p / safe).round().clamp(-limit, limit);
+    Vec3::select(period.cmpgt(Vec3::ZERO), p - safe * cell, p)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,5 +99,15 @@ mod tests {
         }
         assert!(op_smooth_union(0.1, 0.1, 0.5) < 0.1);
         assert!(op_smooth_union(0.1, 0.1, f32::NAN).is_finite());
+    }
+
+    #[test]
+    fn repetition_folds_into_the_cell() {
+        let p = op_repeat(Vec3::new(2.3, -0.4, 7.0), Vec3::new(1.0, 1.0, 0.0));
+        assert!((p - Vec3::new(0.3, -0.4, 7.0)).length() < 1e-5, "{p}");
+        let cell = repeat_cell(Vec3::new(2.3, -0.6, 7.0), Vec3::new(1.0, 1.0, 0.0));
+        assert_eq!(cell, Vec3::new(2.0, -1.0, 0.0));
+        let q = op_repeat_limited(Vec3::new(5.2, 0.0, 0.0), Vec3::ONE, Vec3::splat(2.0));
+        assert!((q.x - 3.2).abs() < 1e-5, "{q}");
     }
 }

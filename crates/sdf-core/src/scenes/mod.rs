@@ -5,87 +5,16 @@
 
 use glam::Vec3;
 
-use crate::camera::{Camera, OrbitCamera};
-use crate::operators::op_union;
-use crate::primitives::{sd_box, sd_capped_cylinder, sd_cylinder, sd_plane, sd_sphere, sd_torus};
-use crate::sdf::{MaterialId, Sample, Sdf};
+use crate::primitives::{sd_box, sd_cylinder, sd_plane, sd_sphere, sd_torus};
+use crate::sdf::{Sample, Sdf};
 
-/// Chapter 2's scene, the slide "Basic Objects": a floor plane, a sphere, a (capped)
-/// cylinder and a box, each with its own material id.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct BasicObjects;
+mod basic_objects;
+mod mirror_room;
+mod pbr_playground;
 
-impl BasicObjects {
-    /// Material id of the floor.
-    pub const FLOOR: MaterialId = 1;
-    /// Material id of the sphere.
-    pub const SPHERE: MaterialId = 2;
-    /// Material id of the cylinder.
-    pub const CYLINDER: MaterialId = 3;
-    /// Material id of the box.
-    pub const BOX: MaterialId = 4;
-    /// Centre and radius of the sphere.
-    pub const SPHERE_CENTRE: Vec3 = Vec3::new(-2.3, 1.0, 0.6);
-    /// Sphere radius.
-    pub const SPHERE_RADIUS: f32 = 1.0;
-    /// Centre of the cylinder (radius 0.45, half height 1.4).
-    pub const CYLINDER_CENTRE: Vec3 = Vec3::new(0.0, 1.4, 1.3);
-    /// Centre of the box (half extents 0.65).
-    pub const BOX_CENTRE: Vec3 = Vec3::new(2.2, 0.65, 0.0);
-    /// Half extents of the box.
-    pub const BOX_HALF: Vec3 = Vec3::splat(0.65);
-
-    /// The view of the talk's screenshot: slightly above, looking at the three objects.
-    #[must_use]
-    pub fn orbit() -> OrbitCamera {
-        OrbitCamera::from_eye(Vec3::new(0.0, 2.4, -5.2), Vec3::new(0.0, 0.9, 0.6), 1.5)
-    }
-
-    /// [`Self::orbit`] as a camera.
-    #[must_use]
-    pub fn camera() -> Camera {
-        Self::orbit()
-            .camera()
-            .expect("the default orbit is a valid camera")
-    }
-
-    /// The base colour of each material id (linear RGB), index = id.
-    pub const PALETTE: [Vec3; 5] = [
-        Vec3::new(1.0, 0.0, 1.0),
-        Vec3::new(0.55, 0.50, 0.45),
-        Vec3::new(0.80, 0.18, 0.12),
-        Vec3::new(0.15, 0.55, 0.20),
-        Vec3::new(0.15, 0.30, 0.75),
-    ];
-}
-
-impl Sdf for BasicObjects {
-    #[inline]
-    fn distance(&self, p: Vec3) -> f32 {
-        let floor = sd_plane(p, 0.0);
-        let sphere = sd_sphere(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS);
-        let cylinder = sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4);
-        let cube = sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF);
-        op_union(op_union(floor, sphere), op_union(cylinder, cube))
-    }
-
-    #[inline]
-    fn sample(&self, p: Vec3) -> Sample {
-        Sample::new(sd_plane(p, 0.0), Self::FLOOR)
-            .union(Sample::new(
-                sd_sphere(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS),
-                Self::SPHERE,
-            ))
-            .union(Sample::new(
-                sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4),
-                Self::CYLINDER,
-            ))
-            .union(Sample::new(
-                sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF),
-                Self::BOX,
-            ))
-    }
-}
+pub use basic_objects::BasicObjects;
+pub use mirror_room::MirrorRoom;
+pub use pbr_playground::PbrPlayground;
 
 /// Every scene known by name to `sdf trace` and the tests.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -102,17 +31,26 @@ pub enum NamedScene {
     Torus,
     /// Chapter 2's [`BasicObjects`].
     BasicObjects,
+    /// Chapter 3's [`PbrPlayground`].
+    Lighting,
+    /// Chapter 4's scene: the basic objects under a soft-shadowing light.
+    Shadows,
+    /// Chapter 5's [`MirrorRoom`] at time 0.
+    MirrorRoom,
 }
 
 impl NamedScene {
     /// All named scenes, in the order `--help` lists them.
-    pub const ALL: [NamedScene; 6] = [
+    pub const ALL: [NamedScene; 9] = [
         NamedScene::Sphere,
         NamedScene::Plane,
         NamedScene::Box,
         NamedScene::Cylinder,
         NamedScene::Torus,
         NamedScene::BasicObjects,
+        NamedScene::Lighting,
+        NamedScene::Shadows,
+        NamedScene::MirrorRoom,
     ];
 
     /// The name used on the command line.
@@ -125,6 +63,9 @@ impl NamedScene {
             NamedScene::Cylinder => "cylinder",
             NamedScene::Torus => "torus",
             NamedScene::BasicObjects => "basic-objects",
+            NamedScene::Lighting => "lighting",
+            NamedScene::Shadows => "shadows",
+            NamedScene::MirrorRoom => "mirror-room",
         }
     }
 
@@ -149,14 +90,18 @@ impl Sdf for NamedScene {
             NamedScene::Box => sd_box(p, Vec3::ONE),
             NamedScene::Cylinder => sd_cylinder(p, 1.0),
             NamedScene::Torus => sd_torus(p, 1.0, 0.25),
-            NamedScene::BasicObjects => BasicObjects.distance(p),
+            NamedScene::BasicObjects | NamedScene::Shadows => BasicObjects.distance(p),
+            NamedScene::Lighting => PbrPlayground.distance(p),
+            NamedScene::MirrorRoom => MirrorRoom { time: 0.0 }.distance(p),
         }
     }
 
     #[inline]
     fn sample(&self, p: Vec3) -> Sample {
         match self {
-            NamedScene::BasicObjects => BasicObjects.sample(p),
+            NamedScene::BasicObjects | NamedScene::Shadows => BasicObjects.sample(p),
+            NamedScene::Lighting => PbrPlayground.sample(p),
+            NamedScene::MirrorRoom => MirrorRoom { time: 0.0 }.sample(p),
             _ => Sample::new(self.distance(p), 0),
         }
     }

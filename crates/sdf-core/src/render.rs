@@ -1,0 +1,316 @@
+//! Rendering a [`Scene`]: the render plan, and the shader that follows it.
+//!
+//! [`RenderPlan::of`] looks at the scene once per frame and decides what work exists at all:
+//! which lights march shadow rays, which materials have a specular term, whether any material
+//! reflects, whether there is fog, tone mapping or a vignette. [`SceneShader`] then does that
+//! work and nothing else, and counts it ([`Counters`]: `shadow_rays`, `reflection_rays`,
+//! `sdf_evals`), so `--stats` proves that a scene without reflections casts no reflection rays.
+
+use glam::{Vec2, Vec3};
+
+use crate::camera::Camera;
+use crate::counters::Counters;
+use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, gamma, lambert, reinhard};
+use crate::march::{march, MarchSettings, Outcome};
+use crate::normals::{normal, DEFAULT_NORMAL_STEP};
+use crate::post::{fog_exponential, height_fog, vignette};
+use crate::ray::Ray;
+use crate::scene::{Fog, Material, Scene, ShadingModel, Shadows, MAX_LIGHTS};
+use crate::sdf::Sdf;
+use crate::shading::PixelShader;
+use crate::shadows::{hard_shadow, shadow_origin, soft_shadow, soft_shadow_improved};
+
+/// The work a frame of a scene needs, derived once per frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderPlan {
+    /// Shadow mode actually used per light (`None` where the light casts none, or where the
+    /// shading model uses no lights).
+    pub shadows: [Shadows; MAX_LIGHTS],
+    /// Lights the shading uses (0 for flat shading).
+    pub lights: usize,
+    /// Bit `i` set: material `i` has a Blinn-Phong specular term to compute.
+    pub specular: u64,
+    /// Bit `i` set: material `i` casts reflection rays.
+    pub reflective: u64,
+    /// Reflection bounces to follow (0 when no material reflects).
+    pub bounces: u32,
+    /// Whether fog is applied.
+    pub fog: bool,
+}
+
+impl RenderPlan {
+    /// What `scene` asks for.
+    #[must_use]
+    pub fn of<S>(scene: &Scene<S>) -> RenderPlan {
+        let e = &scene.effects;
+        let lights = if e.shading.uses_lights() {
+            scene.lights.len().min(MAX_LIGHTS)
+        } else {
+            0
+        };
+        let mut shadows = [Shadows::None; MAX_LIGHTS];
+        for (slot, light) in shadows.iter_mut().zip(&scene.lights).take(lights) {
+            *slot = light.shadows;
+        }
+        let mut specular = 0u64;
+        let mut reflective = 0u64;
+        for (i, m) in scene.materials.iter().enumerate().take(64) {
+            if e.shading == ShadingModel::BlinnPhong && m.has_specular() {
+                specular |= 1 << i;
+            }
+            if m.reflectivity > 0.0 {
+                reflective |= 1 << i;
+            }
+        }
+        let bounces = if reflective == 0 {
+            0
+        } else {
+            e.reflections.bounces
+        };
+        if bounces == 0 {
+            reflective = 0;
+        }
+        RenderPlan {
+            shadows,
+            lights,
+            specular,
+            reflective,
+            bounces,
+            fog: e.fog.is_some(),
+        }
+    }
+
+    /// Number of lights that march shadow rays.
+    #[must_use]
+    pub fn shadow_lights(&self) -> usize {
+        self.shadows[..self.lights]
+            .iter()
+            .filter(|s| s.casts())
+            .count()
+    }
+
+    #[inline]
+    fn bit(mask: u64, id: usize) -> bool {
+        id < 64 && mask & (1 << id) != 0
+    }
+}
+
+/// Renders a [`Scene`] by its [`RenderPlan`].
+#[derive(Clone, Debug)]
+pub struct SceneShader<'a, S> {
+    /// The scene.
+    pub scene: &'a Scene<S>,
+    /// What to do for it.
+    pub plan: RenderPlan,
+}
+
+impl<'a, S: Sdf> SceneShader<'a, S> {
+    /// The shader of `scene`, with its plan.
+    #[must_use]
+    pub fn new(scene: &'a Scene<S>) -> SceneShader<'a, S> {
+        SceneShader {
+            scene,
+            plan: RenderPlan::of(scene),
+        }
+    }
+
+    fn material_index(&self, id: u16) -> usize {
+        (id as usize).min(self.scene.materials.len().saturating_sub(1))
+    }
+
+    /// Visibility of light `i` from `p` (normal `n`) toward `dir`, `distance` away.
+    #[inline]
+    fn visibility(
+        &self,
+        i: usize,
+        p: Vec3,
+        n: Vec3,
+        dir: Vec3,
+        distance: f32,
+        c: &mut Counters,
+    ) -> f32 {
+        let mode = self.plan.shadows[i];
+        if !mode.casts() {
+            return 1.0;
+        }
+        let m = &self.scene.march;
+        let origin = shadow_origin(p, n, m.epsilon);
+        let reach = distance.min(m.max_distance);
+        let steps = self.scene.effects.shadow_steps;
+        let s = &self.scene.sdf;
+        let ray = match mode {
+            Shadows::None => return 1.0,
+            Shadows::Hard => {
+                let settings = MarchSettings {
+                    max_distance: reach,
+                    ..*m
+                };
+                hard_shadow(s, origin, dir, reach, &settings)
+            }
+            Shadows::Soft { k } => soft_shadow(s, origin, dir, reach, k, steps),
+            Shadows::Improved { k } => soft_shadow_improved(s, origin, dir, reach, k, steps),
+        };
+        ray.record(c);
+        ray.visibility
+    }
+
+    /// Light leaving the surface point `p` (normal `n`) toward the viewer along `v`.
+    #[inline]
+    pub fn direct(&self, p: Vec3, n: Vec3, v: Vec3, id: u16, c: &mut Counters) -> Vec3 {
+        let m: &Material = self.scene.material(id);
+        let e = &self.scene.effects;
+        if e.shading == ShadingModel::Flat {
+            return m.albedo;
+        }
+        let specular = RenderPlan::bit(self.plan.specular, self.material_index(id));
+        let mut sum = e.ambient * m.albedo;
+        for (i, light) in self.scene.lights.iter().enumerate().take(self.plan.lights) {
+            let inc = light.incident(p);
+            if n.dot(inc.dir) <= 0.0 {
+                continue; // the unlit side: no shading, no shadow ray
+            }
+            let f = match e.shading {
+                ShadingModel::Flat => unreachable!("handled above"),
+                ShadingModel::Lambert => m.albedo * lambert(n, inc.dir),
+                ShadingModel::BlinnPhong => {
+                    let diffuse = m.albedo * lambert(n, inc.dir);
+                    if specular {
+                        diffuse + m.specular * blinn_phong(n, v, inc.dir, m.shininess)
+                    } else {
+                        diffuse
+                    }
+                }
+                ShadingModel::Pbr => {
+                    cook_torrance(n, v, inc.dir, m.albedo, m.roughness, m.metallic)
+                }
+            };
+            if f.max_element() <= 0.0 {
+                continue;
+            }
+            let vis = self.visibility(i, p, n, inc.dir, inc.distance, c);
+            sum += f * inc.radiance * vis;
+        }
+        sum
+    }
+
+    #[inline]
+    fn fogged(&self, colour: Vec3, ray: &Ray, t: f32) -> Vec3 {
+        match self.scene.effects.fog {
+            _ if !self.plan.fog => colour,
+            None => colour,
+            Some(Fog::Exponential {
+                density,
+                colour: fog,
+            }) => fog_exponential(colour, fog, t, density),
+            Some(Fog::Height {
+                density,
+                falloff,
+                colour: fog,
+            }) => height_fog(colour, fog, ray.origin, ray.dir, t, density, falloff),
+        }
+    }
+
+    /// Linear radiance seen along `ray`: the primary march (counted as primary), then up to
+    /// the plan's bounces of reflection (counted as reflection rays).
+    pub fn radiance(&self, ray: &Ray, c: &mut Counters) -> Vec3 {
+        let scene = self.scene;
+        let e = &scene.effects;
+        let mut colour = Vec3::ZERO;
+        let mut throughput = Vec3::ONE;
+        let mut ray = *ray;
+        for depth in 0..=self.plan.bounces {
+            let r = march(&scene.sdf, &ray, &scene.march);
+            if depth == 0 {
+                c.primary(&r);
+            } else {
+                c.reflection_rays += 1;
+                c.sdf_evals += u64::from(r.evals);
+                c.reflection_evals += u64::from(r.evals);
+            }
+            match r.outcome {
+                Outcome::Hit => {}
+                Outcome::Miss | Outcome::StepLimit => {
+                    colour += throughput * e.sky.colour(ray.dir);
+                    break;
+                }
+                Outcome::Inside => break,
+                Outcome::Invalid => {
+                    colour += throughput * Vec3::new(1.0, 0.0, 1.0);
+                    break;
+                }
+            }
+            let p = ray.at(r.t);
+            let n = normal(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, -ray.dir);
+            let id = scene.sdf.sample(p).material;
+            let surface_evals = u64::from(scene.normals.evals()) + 1;
+            c.sdf_evals += surface_evals;
+            if depth > 0 {
+                c.reflection_evals += surface_evals;
+            }
+            let local = self.fogged(self.direct(p, n, -ray.dir, id, c), &ray, r.t);
+
+            let m = scene.material(id);
+            let reflects = depth < self.plan.bounces
+                && RenderPlan::bit(self.plan.reflective, self.material_index(id));
+            let weight = if reflects {
+                if e.reflections.fresnel {
+                    fresnel_schlick(n.dot(-ray.dir).max(0.0), Vec3::splat(m.reflectivity))
+                } else {
+                    Vec3::splat(m.reflectivity)
+                }
+            } else {
+                Vec3::ZERO
+            };
+            if (throughput * weight).max_element() < e.reflections.min_weight {
+                // Nothing worth a reflection ray: the surface's own colour takes all the weight.
+                colour += throughput * local;
+                break;
+            }
+            colour += throughput * (Vec3::ONE - weight) * local;
+            throughput *= weight;
+            let dir = ray.dir - 2.0 * ray.dir.dot(n) * n;
+            ray = Ray {
+                origin: shadow_origin(p, n, scene.march.epsilon),
+                dir: dir.normalize_or(n),
+            };
+        }
+        colour
+    }
+
+    /// Post effects on a linear colour: tone map, gamma, vignette (`uv01` the pixel in `[0,1]²`).
+    #[inline]
+    #[must_use]
+    pub fn display(&self, linear: Vec3, uv01: Vec2) -> Vec3 {
+        let e = &self.scene.effects;
+        let mapped = if e.tone_map { reinhard(linear) } else { linear };
+        let encoded = gamma(mapped, e.gamma);
+        match e.vignette {
+            Some(strength) => vignette(encoded, uv01, strength),
+            None => encoded,
+        }
+    }
+
+    /// The scene's camera.
+    #[inline]
+    #[must_use]
+    pub fn camera(&self) -> &Camera {
+        &self.scene.camera
+    }
+}
+
+impl<S: Sdf> PixelShader for SceneShader<'_, S> {
+    #[inline]
+    fn shade(&self, x: u32, y: u32, width: u32, height: u32, c: &mut Counters) -> Vec3 {
+        let ray = self.scene.camera.ray_for_pixel(x, y, width, height);
+        let linear = self.radiance(&ray, c);
+        let uv01 = Vec2::new(
+            (x as f32 + 0.5) / width as f32,
+            (y as f32 + 0.5) / height as f32,
+        );
+        self.display(linear, uv01)
+    }
+
+    fn max_steps(&self) -> u32 {
+        self.scene.march.max_steps
+    }
+}

@@ -1,0 +1,135 @@
+//! Chapter 2's basic objects (slide ⑤ "Beispiele für Objekte"), and the lit scene chapters 3
+//! and 4 build on them.
+
+use glam::Vec3;
+
+use crate::camera::{Camera, OrbitCamera};
+use crate::march::MarchSettings;
+use crate::normals::NormalMethod;
+use crate::operators::op_union;
+use crate::primitives::{sd_box, sd_capped_cylinder, sd_plane, sd_sphere};
+use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
+use crate::sdf::{MaterialId, Sample, Sdf};
+
+/// Chapter 2's scene, the slide "Basic Objects": a floor plane, a sphere, a (capped)
+/// cylinder and a box, each with its own material id.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BasicObjects;
+
+impl BasicObjects {
+    /// Material id of the floor.
+    pub const FLOOR: MaterialId = 1;
+    /// Material id of the sphere.
+    pub const SPHERE: MaterialId = 2;
+    /// Material id of the cylinder.
+    pub const CYLINDER: MaterialId = 3;
+    /// Material id of the box.
+    pub const BOX: MaterialId = 4;
+    /// Centre and radius of the sphere.
+    pub const SPHERE_CENTRE: Vec3 = Vec3::new(-2.3, 1.0, 0.6);
+    /// Sphere radius.
+    pub const SPHERE_RADIUS: f32 = 1.0;
+    /// Centre of the cylinder (radius 0.45, half height 1.4).
+    pub const CYLINDER_CENTRE: Vec3 = Vec3::new(0.0, 1.4, 1.3);
+    /// Centre of the box (half extents 0.65).
+    pub const BOX_CENTRE: Vec3 = Vec3::new(2.2, 0.65, 0.0);
+    /// Half extents of the box.
+    pub const BOX_HALF: Vec3 = Vec3::splat(0.65);
+
+    /// The view of the talk's screenshot: slightly above, looking at the three objects.
+    #[must_use]
+    pub fn orbit() -> OrbitCamera {
+        OrbitCamera::from_eye(Vec3::new(0.0, 2.4, -5.2), Vec3::new(0.0, 0.9, 0.6), 1.5)
+    }
+
+    /// [`Self::orbit`] as a camera.
+    #[must_use]
+    pub fn camera() -> Camera {
+        Self::orbit()
+            .camera()
+            .expect("the default orbit is a valid camera")
+    }
+
+    /// The base colour of each material id (linear RGB), index = id.
+    pub const PALETTE: [Vec3; 5] = [
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(0.55, 0.50, 0.45),
+        Vec3::new(0.80, 0.18, 0.12),
+        Vec3::new(0.15, 0.55, 0.20),
+        Vec3::new(0.15, 0.30, 0.75),
+    ];
+}
+
+impl Sdf for BasicObjects {
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        let floor = sd_plane(p, 0.0);
+        let sphere = sd_sphere(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS);
+        let cylinder = sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4);
+        let cube = sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF);
+        op_union(op_union(floor, sphere), op_union(cylinder, cube))
+    }
+
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        Sample::new(sd_plane(p, 0.0), Self::FLOOR)
+            .union(Sample::new(
+                sd_sphere(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS),
+                Self::SPHERE,
+            ))
+            .union(Sample::new(
+                sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4),
+                Self::CYLINDER,
+            ))
+            .union(Sample::new(
+                sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF),
+                Self::BOX,
+            ))
+    }
+}
+
+impl BasicObjects {
+    /// Where the point light of the lit scene sits: above and to the front left.
+    pub const LIGHT_POSITION: Vec3 = Vec3::new(-3.0, 6.0, -3.5);
+
+    /// The materials of the lit scene, by id (0 unused).
+    #[must_use]
+    pub fn materials() -> Vec<Material> {
+        let p = Self::PALETTE;
+        vec![
+            Material::matte(p[0]),
+            Material::matte(p[1]).with_pbr(0.8, 0.0),
+            Material::glossy(p[2], 50.0).with_pbr(0.3, 0.0),
+            Material::glossy(p[3], 50.0).with_pbr(0.5, 0.0),
+            Material::glossy(p[4], 50.0).with_pbr(0.25, 1.0),
+        ]
+    }
+
+    /// The lit scene (chapters 3 and 4): one point light with a hard shadow, Blinn-Phong.
+    #[must_use]
+    pub fn scene(shading: ShadingModel, shadows: Shadows) -> Scene<BasicObjects> {
+        Scene {
+            sdf: BasicObjects,
+            materials: Self::materials(),
+            lights: vec![Light::point(
+                Self::LIGHT_POSITION,
+                Vec3::ONE,
+                2.2,
+                8.0,
+                shadows,
+            )],
+            camera: Self::camera(),
+            march: MarchSettings {
+                max_distance: 60.0,
+                ..MarchSettings::default()
+            },
+            normals: NormalMethod::Central,
+            effects: Effects {
+                shading,
+                ambient: Vec3::splat(0.04),
+                vignette: Some(0.15),
+                ..Effects::default()
+            },
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! The "PBR playground" (slide ⑥, the talk's pbr-playground demo): a 5 × 5 grid of spheres,
+//! roughness rising to the right, metalness rising upward, over a dark floor, two lights.
+
+use glam::Vec3;
+
+use crate::camera::{Camera, OrbitCamera};
+use crate::march::MarchSettings;
+use crate::normals::NormalMethod;
+use crate::primitives::{sd_plane, sd_sphere};
+use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
+use crate::sdf::{Sample, Sdf};
+
+/// Grid of spheres varying PBR roughness (columns) and metallic (rows).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PbrPlayground;
+
+impl PbrPlayground {
+    /// Spheres per row and per column.
+    pub const N: usize = 5;
+    /// Sphere radius.
+    pub const RADIUS: f32 = 0.42;
+    /// Centre-to-centre spacing.
+    pub const SPACING: f32 = 1.0;
+    /// Centre of the lower-left sphere.
+    pub const ORIGIN: Vec3 = Vec3::new(-2.0, 0.6, 0.0);
+    /// Material id of the floor; sphere `(col, row)` has id `2 + row * N + col`.
+    pub const FLOOR: u16 = 1;
+
+    /// Material id of the sphere in column `col` (roughness) and row `row` (metallic).
+    #[must_use]
+    pub const fn sphere_id(col: usize, row: usize) -> u16 {
+        (2 + row * Self::N + col) as u16
+    }
+
+    /// Roughness of column `col`: 0.05 to 1.
+    #[must_use]
+    pub fn roughness(col: usize) -> f32 {
+        0.05 + 0.95 * col as f32 / (Self::N - 1) as f32
+    }
+
+    /// Metalness of row `row`: 0 to 1.
+    #[must_use]
+    pub fn metallic(row: usize) -> f32 {
+        row as f32 / (Self::N - 1) as f32
+    }
+
+    /// Materials: 0 unused, 1 the floor, then the 25 spheres.
+    #[must_use]
+    pub fn materials() -> Vec<Material> {
+        let gold = Vec3::new(0.95, 0.64, 0.25);
+        let mut m = vec![
+            Material::matte(Vec3::ONE),
+            Material::matte(Vec3::new(0.30, 0.22, 0.16)).with_pbr(0.9, 0.0),
+        ];
+        for row in 0..Self::N {
+            for col in 0..Self::N {
+                m.push(
+                    Material::glossy(gold, 80.0)
+                        .with_pbr(Self::roughness(col), Self::metallic(row)),
+                );
+            }
+        }
+        m
+    }
+
+    /// The default view: a little from the left, slightly above.
+    #[must_use]
+    pub fn orbit() -> OrbitCamera {
+        OrbitCamera::from_eye(Vec3::new(-1.8, 3.0, -6.4), Vec3::new(0.0, 2.3, 0.0), 1.7)
+    }
+
+    /// The scene: a key light with soft shadows and a dimmer fill light, PBR shading.
+    #[must_use]
+    pub fn scene(shading: ShadingModel) -> Scene<PbrPlayground> {
+        let camera: Camera = Self::orbit().camera().expect("valid default orbit");
+        Scene {
+            sdf: PbrPlayground,
+            materials: Self::materials(),
+            lights: vec![
+                Light::point(
+                    Vec3::new(-4.0, 6.0, -5.0),
+                    Vec3::new(1.0, 0.96, 0.9),
+                    3.0,
+                    9.0,
+                    Shadows::Improved { k: 12.0 },
+                ),
+                Light::directional(
+                    Vec3::new(0.8, 0.4, -0.5),
+                    Vec3::new(0.6, 0.7, 1.0),
+                    0.5,
+                    Shadows::None,
+                ),
+            ],
+            camera,
+            march: MarchSettings {
+                max_distance: 50.0,
+                ..MarchSettings::default()
+            },
+            normals: NormalMethod::Tetrahedron,
+            effects: Effects {
+                shading,
+                ambient: Vec3::splat(0.03),
+                vignette: Some(0.25),
+                ..Effects::default()
+            },
+        }
+    }
+}
+
+impl Sdf for PbrPlayground {
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        self.sample(p).distance
+    }
+
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        // Nearest grid cell in x and y (the spheres sit in the plane z = 0).
+        let last = (Self::N - 1) as f32;
+        let local = (p - Self::ORIGIN) / Self::SPACING;
+        let col = local.x.round().clamp(0.0, last);
+        let row = local.y.round().clamp(0.0, last);
+        let centre = Self::ORIGIN + Vec3::new(col, row, 0.0) * Self::SPACING;
+        let sphere = Sample::new(
+            sd_sphere(p - centre, Self::RADIUS),
+            Self::sphere_id(col as usize, row as usize),
+        );
+        Sample::new(sd_plane(p, 0.0), Self::FLOOR).union(sphere)
+    }
+}
