@@ -149,3 +149,63 @@ fn table_lists_every_step() {
     assert!(text.contains("step") && text.contains("distance"));
     assert!(text.lines().any(|l| l.starts_with("hit after")), "{text}");
 }
+
+#[test]
+fn chapter_scenes_are_known_by_name() {
+    // The playground's lower-left sphere at (-2, 0.6, 0), radius 0.42, seen from the front.
+    let j = trace_json(&[
+        "--scene",
+        "lighting",
+        "--origin",
+        "-2,0.6,-5",
+        "--dir",
+        "0,0,1",
+    ]);
+    assert_eq!(j["outcome"], "hit");
+    assert!((f(&j["t"]) - (5.0 - 0.42)).abs() < 1e-3, "t = {}", j["t"]);
+    assert_eq!(j["material"], 2);
+    let j = trace_json(&[
+        "--scene", "shadows", "--origin", "0,5,-4", "--dir", "0,-1,0",
+    ]);
+    assert_eq!(j["material"], 1, "the floor");
+    assert!((f(&j["t"]) - 5.0).abs() < 1e-3);
+    // In the mirror room, straight ahead is the wobbling sphere (material 3); its distance is
+    // a bound, so it takes more steps than an exact sphere would.
+    let j = trace_json(&[
+        "--scene",
+        "mirror-room",
+        "--origin",
+        "0,0,-4.6",
+        "--dir",
+        "0,0,1",
+    ]);
+    assert_eq!(j["outcome"], "hit");
+    assert_eq!(j["material"], 3);
+    let t = f(&j["t"]);
+    assert!(
+        (t - (4.6 - 1.7)).abs() < 0.15,
+        "within the wobble amplitude: t = {t}"
+    );
+    // Straight up from beside the sphere: the cube centred on the ceiling at (3, 4, 0)
+    // (half size 0.36) hangs down to y = 3.64; between cubes the ray reaches the wall itself.
+    let j = trace_json(&[
+        "--scene",
+        "mirror-room",
+        "--origin",
+        "3,0,0",
+        "--dir",
+        "0,1,0",
+    ]);
+    assert_eq!(j["material"], 2);
+    assert!((f(&j["t"]) - 3.64).abs() < 2e-3, "t = {}", j["t"]);
+    let j = trace_json(&[
+        "--scene",
+        "mirror-room",
+        "--origin",
+        "3.5,0,0.5",
+        "--dir",
+        "0,1,0",
+    ]);
+    assert_eq!(j["material"], 1);
+    assert!((f(&j["t"]) - 4.0).abs() < 2e-3, "t = {}", j["t"]);
+}

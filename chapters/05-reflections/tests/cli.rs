@@ -1,0 +1,112 @@
+//! `ch05-reflections` as a user runs it: bounces show in the stats; errors are clear; the
+//! window opens under Xvfb and + adds a bounce.
+
+use std::process::Command;
+use std::time::Duration;
+
+use sdf_tests::xwindow::{display_available, AppWindow};
+
+const BIN: &str = env!("CARGO_BIN_EXE_ch05-reflections");
+
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(BIN)
+        .args(args)
+        .env_remove("DISPLAY")
+        .output()
+        .expect("binary runs")
+}
+
+fn field(json: &str, key: &str) -> u64 {
+    let at = json
+        .find(&format!("\"{key}\": "))
+        .unwrap_or_else(|| panic!("{key} missing"));
+    json[at + key.len() + 4..]
+        .split(|c: char| !c.is_ascii_digit())
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+/// (reflection rays, primary hits) of a small frame.
+fn reflection_rays(bounces: &str) -> (u64, u64) {
+    let png = std::env::temp_dir().join(format!("ch05-{}-{bounces}.png", std::process::id()));
+    let out = run(&[
+        "--png",
+        png.to_str().unwrap(),
+        "--stats",
+        "-",
+        "--width",
+        "96",
+        "--height",
+        "54",
+        "--bounces",
+        bounces,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = String::from_utf8(out.stdout).unwrap();
+    (field(&json, "reflection_rays"), field(&json, "hits"))
+}
+
+#[test]
+fn more_bounces_cast_more_reflection_rays_and_zero_casts_none() {
+    let ((zero, _), (one, hits), (three, _)) = (
+        reflection_rays("0"),
+        reflection_rays("1"),
+        reflection_rays("3"),
+    );
+    assert_eq!(zero, 0);
+    assert!(one > 0 && three > one, "{one} {three}");
+    // Every surface in the room reflects more than the minimum weight: one bounce is exactly
+    // one reflection ray per primary hit (rays out of steps cast none).
+    assert_eq!(one, hits);
+    assert!(hits > 96 * 54 * 99 / 100, "almost every pixel hits: {hits}");
+}
+
+#[test]
+fn bad_flags_are_clear_errors() {
+    for args in [&["--bounces", "99"][..], &["--bounces", "-1"]] {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("error") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn window_opens_and_plus_adds_a_bounce() {
+    if !display_available() {
+        return;
+    }
+    let w = AppWindow::open(
+        std::path::Path::new(BIN),
+        &[
+            "--paused",
+            "--width",
+            "320",
+            "--height",
+            "180",
+            "--bounces",
+            "1",
+        ],
+        "ch05-reflections",
+    );
+    assert!(w.title().contains("1 bounces"), "{}", w.title());
+    w.press("plus");
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(
+        w.title().contains("2 bounces"),
+        "title after +: {}",
+        w.title()
+    );
+    w.press("Escape");
+    let (status, err) = w.wait_exit(Duration::from_secs(10));
+    assert!(status.success(), "{status}: {err}");
+}
