@@ -8,7 +8,7 @@
 use clap::{Parser, ValueEnum};
 use glam::Vec3;
 use sdf_app::{render_scene, Chapter, CommonArgs, Counters, Frame, FrameContext, Key};
-use sdf_core::scene::{Scene, ShadingModel, Shadows};
+use sdf_core::scene::{Fog, Scene, ShadingModel, Shadows};
 use sdf_core::scenes::{BasicObjects, PbrPlayground};
 use sdf_core::OrbitCamera;
 
@@ -37,6 +37,49 @@ pub struct Args {
     /// Scene (key TAB switches).
     #[arg(long, value_enum, default_value_t = Which::Playground)]
     pub scene: Which,
+    /// Fog (key F cycles): none, exponential, height.
+    #[arg(long, value_enum, default_value_t = FogChoice::None)]
+    pub fog: FogChoice,
+}
+
+/// The fog the chapter adds to its scenes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FogChoice {
+    /// No fog: no fog work at all.
+    None,
+    /// Exponential fog, `1 - exp(-density t)`.
+    Exponential,
+    /// Height fog: dense near the floor, thinning upward, finite for horizontal rays.
+    Height,
+}
+
+impl FogChoice {
+    /// The scene effect for this choice.
+    #[must_use]
+    pub fn effect(self) -> Option<Fog> {
+        // The sky's horizon colour, so fogged floor meets the sky without a seam.
+        let colour = sdf_core::scene::Sky::default().horizon;
+        match self {
+            FogChoice::None => None,
+            FogChoice::Exponential => Some(Fog::Exponential {
+                density: 0.05,
+                colour,
+            }),
+            FogChoice::Height => Some(Fog::Height {
+                density: 0.12,
+                falloff: 0.9,
+                colour,
+            }),
+        }
+    }
+
+    fn next(self) -> FogChoice {
+        match self {
+            FogChoice::None => FogChoice::Exponential,
+            FogChoice::Exponential => FogChoice::Height,
+            FogChoice::Height => FogChoice::None,
+        }
+    }
 }
 
 /// The chapter's state: both scenes, which one is shown, and the orbit.
@@ -49,14 +92,18 @@ pub struct Demo {
     pub which: Which,
     /// The orbit of the shown scene.
     pub orbit: OrbitCamera,
+    /// The fog now added.
+    pub fog: FogChoice,
     light_home: [Vec3; 2],
 }
 
 impl Demo {
     /// Build the chapter from its flags.
     pub fn new(args: &Args) -> Result<Demo, String> {
-        let playground = PbrPlayground::scene(args.shading);
-        let basic = BasicObjects::scene(args.shading, Shadows::Hard);
+        let mut playground = PbrPlayground::scene(args.shading);
+        let mut basic = BasicObjects::scene(args.shading, Shadows::Hard);
+        playground.effects.fog = args.fog.effect();
+        basic.effects.fog = args.fog.effect();
         playground.validate()?;
         basic.validate()?;
         let light_home = [light_position(&playground), light_position(&basic)];
@@ -69,6 +116,7 @@ impl Demo {
             basic,
             which: args.scene,
             orbit,
+            fog: args.fog,
             light_home,
         })
     }
@@ -142,6 +190,11 @@ impl Chapter for Demo {
             Key::Key2 => self.set_shading(ShadingModel::Lambert),
             Key::Key3 => self.set_shading(ShadingModel::BlinnPhong),
             Key::Key4 => self.set_shading(ShadingModel::Pbr),
+            Key::F => {
+                self.fog = self.fog.next();
+                self.playground.effects.fog = self.fog.effect();
+                self.basic.effects.fog = self.fog.effect();
+            }
             Key::Tab => {
                 self.which = match self.which {
                     Which::Playground => Which::BasicObjects,
@@ -166,6 +219,11 @@ impl Chapter for Demo {
             Which::Playground => "playground",
             Which::BasicObjects => "basic objects",
         };
-        format!("{scene} | {}", self.shading().name())
+        let fog = match self.fog {
+            FogChoice::None => "",
+            FogChoice::Exponential => " | exp fog",
+            FogChoice::Height => " | height fog",
+        };
+        format!("{scene} | {}{fog}", self.shading().name())
     }
 }
