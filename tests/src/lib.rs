@@ -1,10 +1,12 @@
 //! Helpers the workspace's tests share.
 //!
+//! - [`cli`]: run a chapter binary headless, read its `--stats`, check its errors.
 //! - [`golden`]: compare a rendered frame against a checked-in PNG with a stated tolerance,
 //!   and write the actual image and a diff next to the target folder when it fails.
 //! - [`xwindow`]: start a chapter binary under the X display (Xvfb in CI), find its window,
 //!   take a screenshot with ImageMagick's `import`, and press keys with `xdotool`.
 
+pub mod cli;
 pub mod golden;
 pub mod xwindow;
 

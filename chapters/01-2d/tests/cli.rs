@@ -1,19 +1,15 @@
 //! The chapter binary as a user runs it: PNG output, errors, the window under Xvfb.
 
-use std::process::Command;
 use std::time::Duration;
 
+use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint};
 use sdf_tests::golden::{compare, Tolerance};
 use sdf_tests::xwindow::{display_available, AppWindow};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch01-2d");
 
 fn run(args: &[&str]) -> std::process::Output {
-    Command::new(BIN)
-        .args(args)
-        .env_remove("DISPLAY")
-        .output()
-        .expect("binary runs")
+    sdf_tests::cli::run(BIN, args)
 }
 
 fn temp_png(name: &str) -> std::path::PathBuf {
@@ -36,23 +32,16 @@ fn png_same_flags_same_bytes() {
 
 #[test]
 fn errors_are_clear() {
-    for args in [
-        &["--smooth", "-1"][..],
-        &["--target", "1,2,3"],
-        &["--max-steps", "0"],
-        &["--png", "/no/such/dir/x.png"],
-    ] {
-        let out = run(args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.contains("error") && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
-    }
-    let out = run(&[]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("no display") && err.contains("--png"), "{err}");
+    assert_clear_errors(
+        BIN,
+        &[
+            &["--smooth", "-1"],
+            &["--target", "1,2,3"],
+            &["--max-steps", "0"],
+            &["--png", "/no/such/dir/x.png"],
+        ],
+    );
+    assert_no_display_hint(BIN);
 }
 
 /// Under Xvfb: the window shows the headless frame; ESC closes it.

@@ -1,19 +1,15 @@
 //! The chapter binary as a user runs it: flags, PNG output, errors, the window.
 
-use std::process::Command;
 use std::time::Duration;
 
+use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint};
 use sdf_tests::golden::{compare, Tolerance};
 use sdf_tests::xwindow::{display_available, AppWindow};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch02-3d");
 
 fn run(args: &[&str]) -> std::process::Output {
-    Command::new(BIN)
-        .args(args)
-        .env_remove("DISPLAY")
-        .output()
-        .expect("binary runs")
+    sdf_tests::cli::run(BIN, args)
 }
 
 #[test]
@@ -83,30 +79,23 @@ fn unwritable_path_is_a_clear_error_and_leaves_nothing() {
 
 #[test]
 fn bad_flags_are_errors_not_panics() {
-    for args in [
-        &["--width", "0"][..],
-        &["--height", "-3"],
-        &["--epsilon", "-1", "--png", "/tmp/never.png"],
-        &["--max-steps", "0", "--png", "/tmp/never.png"],
-        &["--time", "NaN", "--png", "/tmp/never.png"],
-        &["--shading", "glossy"],
-        &["--bogus"],
-    ] {
-        let out = run(args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains("error"), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
-    }
+    assert_clear_errors(
+        BIN,
+        &[
+            &["--width", "0"],
+            &["--height", "-3"],
+            &["--epsilon", "-1", "--png", "/tmp/never.png"],
+            &["--max-steps", "0", "--png", "/tmp/never.png"],
+            &["--time", "NaN", "--png", "/tmp/never.png"],
+            &["--shading", "glossy"],
+            &["--bogus"],
+        ],
+    );
 }
 
 #[test]
 fn no_display_says_how_to_render_headless() {
-    let out = run(&[]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("no display") && err.contains("--png"), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
+    assert_no_display_hint(BIN);
 }
 
 /// Under Xvfb: the window opens, shows the same picture as `--png`, H switches to the heat

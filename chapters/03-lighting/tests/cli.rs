@@ -1,66 +1,41 @@
 //! `ch03-lighting` as a user runs it: flags, stats, errors.
 
-use std::process::Command;
+use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, stats};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch03-lighting");
-
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(BIN)
-        .args(args)
-        .env_remove("DISPLAY")
-        .output()
-        .expect("binary runs")
-}
-
-fn stats(args: &[&str]) -> String {
-    let png = std::env::temp_dir().join(format!(
-        "ch03-{}-{}.png",
-        std::process::id(),
-        args.join("_")
-    ));
-    let mut all = vec![
-        "--png",
-        png.to_str().unwrap(),
-        "--stats",
-        "-",
-        "--width",
-        "160",
-        "--height",
-        "90",
-    ];
-    all.extend_from_slice(args);
-    let out = run(&all);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+const SMALL: [&str; 4] = ["--width", "160", "--height", "90"];
 
 #[test]
 fn flat_shading_casts_no_shadow_rays_and_lit_modes_do() {
-    let flat = stats(&["--shading", "flat"]);
-    assert!(flat.contains("\"shadow_rays\": 0,"), "{flat}");
-    let pbr = stats(&["--shading", "pbr"]);
-    assert!(!pbr.contains("\"shadow_rays\": 0,"), "{pbr}");
-    assert!(
-        pbr.contains("\"reflection_rays\": 0,"),
-        "no material reflects: {pbr}"
-    );
+    let flat = stats(BIN, &[&SMALL[..], &["--shading", "flat"]].concat());
+    assert_eq!(counter(&flat, "shadow_rays"), 0);
+    let pbr = stats(BIN, &[&SMALL[..], &["--shading", "pbr"]].concat());
+    assert!(counter(&pbr, "shadow_rays") > 0);
+    assert_eq!(counter(&pbr, "reflection_rays"), 0, "no material reflects");
+}
+
+#[test]
+fn fog_costs_no_evaluations() {
+    let none = stats(BIN, &SMALL);
+    for fog in ["exponential", "height"] {
+        let fogged = stats(BIN, &[&SMALL[..], &["--fog", fog]].concat());
+        assert_eq!(
+            counter(&fogged, "sdf_evals"),
+            counter(&none, "sdf_evals"),
+            "{fog}"
+        );
+    }
 }
 
 #[test]
 fn bad_flags_are_clear_errors() {
-    for args in [&["--shading", "phong"][..], &["--scene", "teapot"]] {
-        let out = run(args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.contains("error") && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
-    }
-    let err = String::from_utf8_lossy(&run(&[]).stderr).to_string();
-    assert!(err.contains("no display") && err.contains("--png"), "{err}");
+    assert_clear_errors(
+        BIN,
+        &[
+            &["--shading", "phong"],
+            &["--scene", "teapot"],
+            &["--fog", "thick"],
+        ],
+    );
+    assert_no_display_hint(BIN);
 }

@@ -1,55 +1,20 @@
 //! `ch05-reflections` as a user runs it: bounces show in the stats; errors are clear; the
 //! window opens under Xvfb and + adds a bounce.
 
-use std::process::Command;
 use std::time::Duration;
 
+use sdf_tests::cli::{assert_clear_errors, counter, stats};
 use sdf_tests::xwindow::{display_available, AppWindow};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch05-reflections");
 
-fn run(args: &[&str]) -> std::process::Output {
-    Command::new(BIN)
-        .args(args)
-        .env_remove("DISPLAY")
-        .output()
-        .expect("binary runs")
-}
-
-fn field(json: &str, key: &str) -> u64 {
-    let at = json
-        .find(&format!("\"{key}\": "))
-        .unwrap_or_else(|| panic!("{key} missing"));
-    json[at + key.len() + 4..]
-        .split(|c: char| !c.is_ascii_digit())
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap()
-}
-
 /// (reflection rays, primary hits) of a small frame.
 fn reflection_rays(bounces: &str) -> (u64, u64) {
-    let png = std::env::temp_dir().join(format!("ch05-{}-{bounces}.png", std::process::id()));
-    let out = run(&[
-        "--png",
-        png.to_str().unwrap(),
-        "--stats",
-        "-",
-        "--width",
-        "96",
-        "--height",
-        "54",
-        "--bounces",
-        bounces,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let s = stats(
+        BIN,
+        &["--width", "96", "--height", "54", "--bounces", bounces],
     );
-    let json = String::from_utf8(out.stdout).unwrap();
-    (field(&json, "reflection_rays"), field(&json, "hits"))
+    (counter(&s, "reflection_rays"), counter(&s, "hits"))
 }
 
 #[test]
@@ -69,15 +34,7 @@ fn more_bounces_cast_more_reflection_rays_and_zero_casts_none() {
 
 #[test]
 fn bad_flags_are_clear_errors() {
-    for args in [&["--bounces", "99"][..], &["--bounces", "-1"]] {
-        let out = run(args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(
-            err.contains("error") && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
-    }
+    assert_clear_errors(BIN, &[&["--bounces", "99"], &["--bounces", "-1"]]);
 }
 
 #[test]
