@@ -1,7 +1,8 @@
 //! Chapter 3, slide ⑥ "Beleuchtungsmodelle": flat colour, Lambert, Blinn-Phong, PBR.
 //!
 //! The talk's sequence on two scenes: the PBR playground (a grid of spheres, roughness to the
-//! right, metalness upward) and the basic objects. Keys 1-4 switch the lighting model live.
+//! right, metalness upward) and the basic objects. Keys 1-4 switch the lighting model live,
+//! TAB the scene, F the fog (none, exponential, height).
 //! The models live in `sdf_core::lighting`; the scene model and the render plan in
 //! `sdf_core::scene` and `sdf_core::render`. This crate wires flags, keys and the orbit.
 
@@ -100,6 +101,9 @@ pub struct Demo {
 impl Demo {
     /// Build the chapter from its flags.
     pub fn new(args: &Args) -> Result<Demo, String> {
+        // PBR's energy-conserving diffuse weight uses a table built on first use; build it
+        // now so the first frame's time is the render's alone.
+        let _ = sdf_core::lighting::specular_albedo(1.0, 0.5, Vec3::splat(0.04));
         let mut playground = PbrPlayground::scene(args.shading);
         let mut basic = BasicObjects::scene(args.shading, Shadows::Hard);
         playground.effects.fog = args.fog.effect();

@@ -14,7 +14,10 @@ fn reflection_rays(bounces: &str) -> (u64, u64) {
         BIN,
         &["--width", "96", "--height", "54", "--bounces", bounces],
     );
-    (counter(&s, "reflection_rays"), counter(&s, "hits"))
+    (
+        counter(&s, "reflection_rays"),
+        counter(&s, "hits") + counter(&s, "near_hits"),
+    )
 }
 
 #[test]
@@ -27,7 +30,7 @@ fn more_bounces_cast_more_reflection_rays_and_zero_casts_none() {
     assert_eq!(zero, 0);
     assert!(one > 0 && three > one, "{one} {three}");
     // Every surface in the room reflects more than the minimum weight: one bounce is exactly
-    // one reflection ray per primary hit (rays out of steps cast none).
+    // one reflection ray per shaded primary surface (hits and near hits).
     assert_eq!(one, hits);
     assert!(hits > 96 * 54 * 99 / 100, "almost every pixel hits: {hits}");
 }

@@ -38,6 +38,8 @@ pub struct FrameStats {
     pub misses: u64,
     /// Primary rays that ran out of steps.
     pub step_limits: u64,
+    /// Of those, the ones shaded as a hit because they stopped within 1 % of `t` of a surface.
+    pub near_hits: u64,
     /// Primary rays that started inside a solid or met a NaN distance.
     pub other_outcomes: u64,
     /// Pixels whose colour was not finite and was replaced by black (should be 0).
@@ -76,6 +78,7 @@ impl FrameStats {
             hits: c.hits,
             misses: c.misses,
             step_limits: c.step_limits,
+            near_hits: c.near_hits,
             other_outcomes: c.other_outcomes,
             nonfinite_pixels: c.nonfinite_pixels,
             render_ms,

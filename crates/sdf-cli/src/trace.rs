@@ -11,7 +11,8 @@ use serde::Serialize;
 /// Flags of `sdf trace`.
 #[derive(Args, Debug)]
 pub struct TraceArgs {
-    /// Scene to trace: sphere, plane, box, cylinder, torus, basic-objects.
+    /// Scene to trace: sphere, plane, box, cylinder, torus, basic-objects, lighting, shadows,
+    /// mirror-room.
     #[arg(long)]
     scene: String,
     /// Ray origin as X,Y,Z.

@@ -30,6 +30,8 @@ pub struct Counters {
     pub misses: u64,
     /// Primary rays that ran out of steps.
     pub step_limits: u64,
+    /// Of those, the ones that stopped so near a surface that they were shaded as a hit.
+    pub near_hits: u64,
     /// Primary rays that started inside a solid or met a NaN distance.
     pub other_outcomes: u64,
     /// Pixels whose colour was NaN or infinite and was replaced (should stay 0).
@@ -66,6 +68,7 @@ impl Counters {
         self.hits += o.hits;
         self.misses += o.misses;
         self.step_limits += o.step_limits;
+        self.near_hits += o.near_hits;
         self.other_outcomes += o.other_outcomes;
         self.nonfinite_pixels += o.nonfinite_pixels;
         self

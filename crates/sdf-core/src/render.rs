@@ -13,7 +13,7 @@ use crate::counters::Counters;
 use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, gamma, lambert, reinhard};
 use crate::march::{march, MarchSettings, Outcome};
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
-use crate::post::{fog_exponential, height_fog, vignette};
+use crate::post::{fog_exponential_amount, height_fog_depth, vignette};
 use crate::ray::Ray;
 use crate::scene::{Fog, Material, Scene, ShadingModel, Shadows, MAX_LIGHTS};
 use crate::sdf::Sdf;
@@ -193,21 +193,33 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         sum
     }
 
+    /// Fog over the segment `0..t` of `ray`: (fraction of the light that gets through, the
+    /// fog's colour). Without fog, `(1, 0)`.
     #[inline]
-    fn fogged(&self, colour: Vec3, ray: &Ray, t: f32) -> Vec3 {
+    fn fog_segment(&self, ray: &Ray, t: f32) -> (f32, Vec3) {
         match self.scene.effects.fog {
-            _ if !self.plan.fog => colour,
-            None => colour,
-            Some(Fog::Exponential {
-                density,
-                colour: fog,
-            }) => fog_exponential(colour, fog, t, density),
+            _ if !self.plan.fog => (1.0, Vec3::ZERO),
+            None => (1.0, Vec3::ZERO),
+            Some(Fog::Exponential { density, colour }) => {
+                (1.0 - fog_exponential_amount(t, density), colour)
+            }
             Some(Fog::Height {
                 density,
                 falloff,
-                colour: fog,
-            }) => height_fog(colour, fog, ray.origin, ray.dir, t, density, falloff),
+                colour,
+            }) => (
+                (-height_fog_depth(ray.origin, ray.dir, t, density, falloff)).exp(),
+                colour,
+            ),
         }
+    }
+
+    /// Whether a ray that ran out of steps stopped so close to a surface (its last distance
+    /// below 1 % of `t`, less than a pixel at any usual field of view) that it is shaded as a
+    /// hit there, instead of as sky. In a closed room the sky is never right.
+    #[inline]
+    fn nearly_hit(r: &crate::march::MarchResult) -> bool {
+        r.outcome == Outcome::StepLimit && r.distance.abs() <= 0.01 * r.t.max(1.0)
     }
 
     /// Linear radiance seen along `ray`: the primary march (counted as primary), then up to
@@ -229,6 +241,11 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             }
             match r.outcome {
                 Outcome::Hit => {}
+                Outcome::StepLimit if Self::nearly_hit(&r) => {
+                    if depth == 0 {
+                        c.near_hits += 1;
+                    }
+                }
                 Outcome::Miss | Outcome::StepLimit => {
                     colour += throughput * e.sky.colour(ray.dir);
                     break;
@@ -240,18 +257,33 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
                 }
             }
             let p = ray.at(r.t);
-            let n = normal(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, -ray.dir);
             let id = scene.sdf.sample(p).material;
-            let surface_evals = u64::from(scene.normals.evals()) + 1;
+            let reflects = depth < self.plan.bounces
+                && RenderPlan::bit(self.plan.reflective, self.material_index(id));
+            // Flat shading without a reflection needs no normal: do not pay for one.
+            let needs_normal = e.shading.uses_lights() || reflects;
+            let n = if needs_normal {
+                normal(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, -ray.dir)
+            } else {
+                -ray.dir
+            };
+            let surface_evals = 1 + if needs_normal {
+                u64::from(scene.normals.evals())
+            } else {
+                0
+            };
             c.sdf_evals += surface_evals;
             if depth > 0 {
                 c.reflection_evals += surface_evals;
             }
-            let local = self.fogged(self.direct(p, n, -ray.dir, id, c), &ray, r.t);
+            let local = self.direct(p, n, -ray.dir, id, c);
+            // Fog between the ray's origin and this hit dims everything seen here, the
+            // reflection included, and adds its own colour once.
+            let (through, fog_colour) = self.fog_segment(&ray, r.t);
+            colour += throughput * (1.0 - through) * fog_colour;
+            throughput *= through;
 
             let m = scene.material(id);
-            let reflects = depth < self.plan.bounces
-                && RenderPlan::bit(self.plan.reflective, self.material_index(id));
             let weight = if reflects {
                 if e.reflections.fresnel {
                     fresnel_schlick(n.dot(-ray.dir).max(0.0), Vec3::splat(m.reflectivity))

@@ -21,7 +21,7 @@ pub struct MirrorRoom {
 impl MirrorRoom {
     /// Half extents of the room (walls at ±x, ±y, ±z).
     pub const HALF: Vec3 = Vec3::new(6.0, 4.0, 6.0);
-    /// Material ids.
+    /// Material id of the walls.
     pub const WALL: u16 = 1;
     /// Material id of the cubes.
     pub const CUBE: u16 = 2;
