@@ -8,7 +8,7 @@
 //!
 //! A chapter's `main` is three lines:
 //!
-//! ```ignore
+//! ```text
 //! let args = MyArgs::parse();
 //! let chapter = MyChapter::new(&args)?;
 //! sdf_app::run(chapter, &args.common)
