@@ -1,0 +1,166 @@
+//! The effects a scene asks for: lighting model, fog, sky, reflections, post effects.
+
+use glam::Vec3;
+
+/// The lighting model of the talk's sequence (slide ⑥).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ShadingModel {
+    /// The material colour, no light at all.
+    Flat,
+    /// Lambert: `albedo · max(n·l, 0)` per light.
+    Lambert,
+    /// Lambert plus the Blinn-Phong highlight `(n·h)^shininess`.
+    #[default]
+    BlinnPhong,
+    /// Cook-Torrance (GGX, Smith-Schlick, Fresnel-Schlick).
+    Pbr,
+}
+
+impl ShadingModel {
+    /// All models in the talk's order (keys 1-4).
+    pub const ALL: [ShadingModel; 4] = [
+        ShadingModel::Flat,
+        ShadingModel::Lambert,
+        ShadingModel::BlinnPhong,
+        ShadingModel::Pbr,
+    ];
+
+    /// The command-line name (`flat`, `lambert`, `blinn-phong`, `pbr`).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            ShadingModel::Flat => "flat",
+            ShadingModel::Lambert => "lambert",
+            ShadingModel::BlinnPhong => "blinn-phong",
+            ShadingModel::Pbr => "pbr",
+        }
+    }
+
+    /// Parse a command-line name; the error lists the known names.
+    pub fn parse(name: &str) -> Result<ShadingModel, String> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| format!("unknown shading `{name}` (flat, lambert, blinn-phong, pbr)"))
+    }
+
+    /// Whether the model uses lights at all (flat does not, so it casts no shadow rays).
+    #[must_use]
+    pub const fn uses_lights(self) -> bool {
+        !matches!(self, ShadingModel::Flat)
+    }
+}
+
+/// Fog between the eye and a surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fog {
+    /// `1 - exp(-density · t)` of the fog colour.
+    Exponential {
+        /// Extinction per unit distance.
+        density: f32,
+        /// Linear RGB fog colour.
+        colour: Vec3,
+    },
+    /// Fog whose density falls off with height, `density · exp(-falloff · y)`, integrated
+    /// analytically along the ray (finite for horizontal rays too).
+    Height {
+        /// Density at y = 0.
+        density: f32,
+        /// How fast it thins with height.
+        falloff: f32,
+        /// Linear RGB fog colour.
+        colour: Vec3,
+    },
+}
+
+/// The sky seen by rays that miss: a vertical gradient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sky {
+    /// Colour at the horizon (and below).
+    pub horizon: Vec3,
+    /// Colour straight up.
+    pub zenith: Vec3,
+}
+
+impl Default for Sky {
+    fn default() -> Self {
+        Sky {
+            horizon: Vec3::new(0.75, 0.82, 0.90),
+            zenith: Vec3::new(0.25, 0.45, 0.80),
+        }
+    }
+}
+
+impl Sky {
+    /// Sky colour along the unit direction `dir`.
+    #[inline]
+    #[must_use]
+    pub fn colour(&self, dir: Vec3) -> Vec3 {
+        let up = dir.y.clamp(0.0, 1.0);
+        self.horizon.lerp(self.zenith, up.sqrt())
+    }
+}
+
+/// Mirror reflections.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reflections {
+    /// Most bounces after the primary hit (0 = none).
+    pub bounces: u32,
+    /// Scale reflectivity by Fresnel-Schlick (more mirror at grazing angles).
+    pub fresnel: bool,
+    /// Stop bouncing when the remaining weight drops below this.
+    pub min_weight: f32,
+}
+
+impl Default for Reflections {
+    fn default() -> Self {
+        Reflections {
+            bounces: 0,
+            fresnel: false,
+            min_weight: 0.02,
+        }
+    }
+}
+
+/// The largest number of reflection bounces accepted.
+pub const MAX_BOUNCES: u32 = 16;
+
+/// The effects a scene asks for; everything not asked for is not computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Effects {
+    /// Lighting model.
+    pub shading: ShadingModel,
+    /// Ambient light (added once per hit, not once per light).
+    pub ambient: Vec3,
+    /// Fog, if any.
+    pub fog: Option<Fog>,
+    /// Reflections.
+    pub reflections: Reflections,
+    /// Vignette strength (darkened corners), if any.
+    pub vignette: Option<f32>,
+    /// Reinhard tone mapping `c / (1 + c)` before gamma.
+    pub tone_map: bool,
+    /// Display gamma (2.2).
+    pub gamma: f32,
+    /// The background.
+    pub sky: Sky,
+    /// Step budget of each soft-shadow march (a quality knob).
+    pub shadow_steps: u32,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Effects {
+            shading: ShadingModel::BlinnPhong,
+            ambient: Vec3::splat(0.03),
+            fog: None,
+            reflections: Reflections::default(),
+            vignette: None,
+            tone_map: true,
+            gamma: 2.2,
+            sky: Sky::default(),
+            shadow_steps: 64,
+        }
+    }
+}
+
