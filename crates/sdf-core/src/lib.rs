@@ -27,6 +27,7 @@ pub mod camera;
 pub mod counters;
 pub mod lighting;
 pub mod march;
+pub mod noise;
 pub mod normals;
 pub mod operators;
 pub mod post;
@@ -39,6 +40,7 @@ pub mod scenes;
 pub mod sdf;
 pub mod shading;
 pub mod shadows;
+pub mod terrain;
 
 pub use camera::{Camera, CameraError, OrbitCamera};
 pub use counters::Counters;

@@ -94,4 +94,3 @@ impl Material {
         Ok(())
     }
 }
-

@@ -9,12 +9,16 @@ use crate::primitives::{sd_box, sd_cylinder, sd_plane, sd_sphere, sd_torus};
 use crate::sdf::{Sample, Sdf};
 
 mod basic_objects;
+mod booleans;
 mod mirror_room;
 mod pbr_playground;
+mod terrain;
 
 pub use basic_objects::BasicObjects;
+pub use booleans::BooleansScene;
 pub use mirror_room::MirrorRoom;
 pub use pbr_playground::PbrPlayground;
+pub use terrain::TerrainScene;
 
 /// Every scene known by name to `sdf trace` and the tests.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
