@@ -209,3 +209,17 @@ fn chapter_scenes_are_known_by_name() {
     assert_eq!(j["material"], 1);
     assert!((f(&j["t"]) - 4.0).abs() < 2e-3, "t = {}", j["t"]);
 }
+
+#[test]
+fn booleans_scene_cuts_where_the_operators_say() {
+    // Through the frame's top beam (the rounded cube minus three bars): its front face at
+    // z = -0.95, material 2.
+    let j = trace_json(&["--scene", "booleans", "--origin", "0,1.75,-6", "--dir", "0,0,1"]);
+    assert_eq!(j["outcome"], "hit");
+    assert_eq!(j["material"], 2);
+    assert!((f(&j["t"]) - 5.05).abs() < 1e-3, "t = {}", j["t"]);
+    // Through the middle of the cube minus the cross: the bar along z removed the centre, so
+    // the ray passes clean through the cube without hitting it.
+    let j = trace_json(&["--scene", "booleans", "--origin", "-2.7,0.8,-6", "--dir", "0,0,1"]);
+    assert_ne!(j["material"], 3, "the cross's hole is empty: {}", j["outcome"]);
+}

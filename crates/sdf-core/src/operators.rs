@@ -268,8 +268,12 @@ pub fn op_smooth_union_with(kind: SmoothKind, a: f32, b: f32, k: f32) -> f32 {
             }
         }
         SmoothKind::Round => {
-            let u = glam::Vec2::new(k - a, k - b).max(glam::Vec2::ZERO);
-            k.max(m) - u.length()
+            // max(k, min) − length(max((k − a, k − b), 0)). With one input at or beyond k
+            // that is min(a, b) exactly; the `min` guards the last rounding bit.
+            if a >= k || b >= k {
+                return m;
+            }
+            (k - (k - a).hypot(k - b)).min(m)
         }
         SmoothKind::Chamfer => m.min((a + b - k) * std::f32::consts::FRAC_1_SQRT_2),
     }
@@ -383,7 +387,8 @@ mod tests {
     }
 
     type Op = fn(SmoothKind, f32, f32, f32) -> f32;
-    const OPS: [(&str, Op, fn(f32, f32) -> f32); 3] = [
+    type Sharp = fn(f32, f32) -> f32;
+    const OPS: [(&str, Op, Sharp); 3] = [
         ("union", op_smooth_union_with, op_union),
         ("intersect", op_smooth_intersect_with, op_intersect),
         ("subtract", op_smooth_subtract_with, op_subtract),
