@@ -214,12 +214,58 @@ fn chapter_scenes_are_known_by_name() {
 fn booleans_scene_cuts_where_the_operators_say() {
     // Through the frame's top beam (the rounded cube minus three bars): its front face at
     // z = -0.95, material 2.
-    let j = trace_json(&["--scene", "booleans", "--origin", "0,1.75,-6", "--dir", "0,0,1"]);
+    let j = trace_json(&[
+        "--scene",
+        "booleans",
+        "--origin",
+        "0,1.75,-6",
+        "--dir",
+        "0,0,1",
+    ]);
     assert_eq!(j["outcome"], "hit");
     assert_eq!(j["material"], 2);
     assert!((f(&j["t"]) - 5.05).abs() < 1e-3, "t = {}", j["t"]);
     // Through the middle of the cube minus the cross: the bar along z removed the centre, so
     // the ray passes clean through the cube without hitting it.
-    let j = trace_json(&["--scene", "booleans", "--origin", "-2.7,0.8,-6", "--dir", "0,0,1"]);
-    assert_ne!(j["material"], 3, "the cross's hole is empty: {}", j["outcome"]);
+    let j = trace_json(&[
+        "--scene",
+        "booleans",
+        "--origin",
+        "-2.7,0.8,-6",
+        "--dir",
+        "0,0,1",
+    ]);
+    assert_ne!(
+        j["material"], 3,
+        "the cross's hole is empty: {}",
+        j["outcome"]
+    );
+}
+
+#[test]
+fn terrain_rays_from_above_land_on_the_height_field_or_the_lake() {
+    use sdf_core::scenes::TerrainScene;
+    use sdf_core::terrain::HeightField;
+    let scene = TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES);
+    for (x, z) in [(0.0f32, 0.0f32), (3.7, -2.1), (-11.0, 8.5), (25.0, 40.0)] {
+        let origin = format!("{x},60,{z}");
+        let j = trace_json(&[
+            "--scene",
+            "terrain",
+            "--origin",
+            &origin,
+            "--dir",
+            "0,-1,0",
+            "--max-steps",
+            "2000",
+        ]);
+        assert_eq!(j["outcome"], "hit", "at ({x}, {z})");
+        // Straight down, the surface is the higher of the ground and the water.
+        let surface = scene.terrain.height(x, z).max(scene.water_level);
+        let y = f(&j["point"][1]);
+        assert!(
+            (y - f64::from(surface)).abs() < 2e-3,
+            "at ({x}, {z}): landed at y = {y}, surface at {surface}"
+        );
+    }
 }

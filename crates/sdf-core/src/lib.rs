@@ -12,7 +12,7 @@
 //! | [`shadows`] | ⑦ Licht & Schatten: hard and soft shadows |
 //! | [`render`] | the render plan: only the effects a scene asks for |
 //! | [`post`] | fog, vignette (post effects) |
-//! | [`operators`] | ⑧ Boolesche Operationen, domain repetition (the mirror room) |
+//! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
 //! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
 //! | [`analytic`] | closed-form intersections the tests and the accuracy tool compare against |
 //!

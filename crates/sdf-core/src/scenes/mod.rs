@@ -41,11 +41,16 @@ pub enum NamedScene {
     Shadows,
     /// Chapter 5's [`MirrorRoom`] at time 0.
     MirrorRoom,
+    /// Chapter 6's [`BooleansScene`] (union, sharp).
+    Booleans,
+    /// Chapter 7's fbm landscape (7 octaves) with its lake: a Lipschitz bound, not an exact
+    /// distance.
+    Terrain,
 }
 
 impl NamedScene {
     /// All named scenes, in the order `--help` lists them.
-    pub const ALL: [NamedScene; 9] = [
+    pub const ALL: [NamedScene; 11] = [
         NamedScene::Sphere,
         NamedScene::Plane,
         NamedScene::Box,
@@ -55,6 +60,8 @@ impl NamedScene {
         NamedScene::Lighting,
         NamedScene::Shadows,
         NamedScene::MirrorRoom,
+        NamedScene::Booleans,
+        NamedScene::Terrain,
     ];
 
     /// The name used on the command line.
@@ -70,6 +77,8 @@ impl NamedScene {
             NamedScene::Lighting => "lighting",
             NamedScene::Shadows => "shadows",
             NamedScene::MirrorRoom => "mirror-room",
+            NamedScene::Booleans => "booleans",
+            NamedScene::Terrain => "terrain",
         }
     }
 
@@ -97,6 +106,10 @@ impl Sdf for NamedScene {
             NamedScene::BasicObjects | NamedScene::Shadows => BasicObjects.distance(p),
             NamedScene::Lighting => PbrPlayground.distance(p),
             NamedScene::MirrorRoom => MirrorRoom { time: 0.0 }.distance(p),
+            NamedScene::Booleans => BooleansScene::default().distance(p),
+            NamedScene::Terrain => {
+                TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES).distance(p)
+            }
         }
     }
 
@@ -106,6 +119,10 @@ impl Sdf for NamedScene {
             NamedScene::BasicObjects | NamedScene::Shadows => BasicObjects.sample(p),
             NamedScene::Lighting => PbrPlayground.sample(p),
             NamedScene::MirrorRoom => MirrorRoom { time: 0.0 }.sample(p),
+            NamedScene::Booleans => BooleansScene::default().sample(p),
+            NamedScene::Terrain => {
+                TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES).sample(p)
+            }
             _ => Sample::new(self.distance(p), 0),
         }
     }
