@@ -22,6 +22,10 @@
 //! distances. Everything is statically dispatched: a scene is a closure or a struct that
 //! implements [`Sdf`], and the march is generic over it.
 
+// `!(x > 0.0)` is written on purpose throughout: unlike `x <= 0.0` it is also true for NaN,
+// so a NaN setting or distance takes the safe branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod analytic;
 pub mod camera;
 pub mod counters;
