@@ -114,12 +114,13 @@ impl Light {
         }
     }
 
-    /// A directional light shining from `toward` (normalised here).
+    /// A directional light shining from `toward` (normalised here). A zero, NaN or infinite
+    /// `toward` is kept as given, so [`crate::scene::Scene::validate`] rejects it.
     #[must_use]
     pub fn directional(toward: Vec3, colour: Vec3, intensity: f32, shadows: Shadows) -> Light {
         Light {
             kind: LightKind::Directional {
-                direction: toward.normalize_or(Vec3::Y),
+                direction: toward.try_normalize().unwrap_or(toward),
             },
             colour,
             intensity,
