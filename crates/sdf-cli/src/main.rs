@@ -1,7 +1,9 @@
 //! `sdf`: tools around the sphere-tracing core.
 //!
-//! `sdf trace` marches one ray through a named scene and shows every step.
+//! `sdf trace` marches one ray through a named scene and shows every step; `sdf bench`
+//! renders chapter scenes headless and prints their cost per frame.
 
+mod bench;
 mod trace;
 
 use std::process::ExitCode;
@@ -20,12 +22,15 @@ struct Cli {
 enum Command {
     /// Trace one ray through a scene and show the march step by step.
     Trace(trace::TraceArgs),
+    /// Render chapter scenes headless for N frames and print what each frame costs.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Trace(args) => trace::run(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
