@@ -11,6 +11,7 @@
 //! | [`scene`], [`lighting`] | ⑥ Beleuchtungsmodelle: the scene model, Lambert, Blinn-Phong, PBR |
 //! | [`shadows`] | ⑦ Licht & Schatten: hard and soft shadows |
 //! | [`render`] | the render plan: only the effects a scene asks for |
+//! | [`relaxed`] | over-relaxed sphere tracing (Keinert et al. 2014) with its safe fallback |
 //! | [`post`] | fog, vignette (post effects) |
 //! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
 //! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
@@ -38,6 +39,7 @@ pub mod post;
 pub mod primitives;
 pub mod primitives2d;
 pub mod ray;
+pub mod relaxed;
 pub mod render;
 pub mod scene;
 pub mod scenes;
