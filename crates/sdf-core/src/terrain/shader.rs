@@ -1,0 +1,286 @@
+//! Shading the terrain: analytic normals, blended materials, sun shadows, lake, sky, fog.
+
+use glam::{Vec2, Vec3};
+
+use crate::counters::Counters;
+use crate::lighting::{fresnel_schlick, gamma, reinhard};
+use crate::march::{MarchResult, MarchSettings, Outcome};
+use crate::noise::value_noise;
+use crate::post::{height_fog_depth, vignette};
+use crate::ray::Ray;
+use crate::scene::{Fog, LightKind, Scene, Shadows};
+use crate::scenes::TerrainScene;
+use crate::sdf::MaterialId;
+use crate::shading::PixelShader;
+
+use super::*;
+
+/// Visibility of the sun from `origin` over `field` toward `to_light`: iq's terrain penumbra
+/// `min(k · (y − h) / t)`, stepping `max(0.5 (y − h), 0.02 + 0.005 t)` (larger than the
+/// Lipschitz step: a shadow is an estimate, a ridge thinner than a step may leak) until the
+/// ray is above the highest ground. Returns `(visibility in [0, 1], evaluations)`.
+#[must_use]
+pub fn terrain_shadow<H: HeightField + ?Sized>(
+    field: &H,
+    origin: Vec3,
+    to_light: Vec3,
+    k: f32,
+    max_steps: u32,
+) -> (f32, u32) {
+    let top = field.max_height();
+    let mut res = 1.0_f32;
+    let mut t = 0.02_f32;
+    let mut evals = 0;
+    for _ in 0..max_steps {
+        let p = origin + to_light * t;
+        if p.y > top {
+            break;
+        }
+        evals += 1;
+        let gap = p.y - field.height(p.x, p.z);
+        if gap < 0.0 {
+            return (0.0, evals);
+        }
+        res = res.min(k * gap / t);
+        if res < 1e-3 {
+            return (0.0, evals);
+        }
+        t += (0.5 * gap).max(0.02 + 0.005 * t);
+    }
+    (smoothstep(0.0, 1.0, res), evals)
+}
+
+/// The chapter's renderer of a [`Scene<TerrainScene>`]: the height-field march, analytic
+/// normals, blended ground colours, terrain shadows, a reflecting lake, sky and fog.
+#[derive(Clone, Debug)]
+pub struct TerrainShader<'a> {
+    /// The scene.
+    pub scene: &'a Scene<TerrainScene>,
+    /// How primary (and lake reflection) rays march the height field.
+    pub method: TerrainMarch,
+}
+
+impl<'a> TerrainShader<'a> {
+    /// A shader for `scene` marching with `method`.
+    #[must_use]
+    pub fn new(scene: &'a Scene<TerrainScene>, method: TerrainMarch) -> TerrainShader<'a> {
+        TerrainShader { scene, method }
+    }
+
+    fn sun(&self) -> (Vec3, Vec3, Shadows) {
+        match self.scene.lights.first() {
+            Some(l) => match l.kind {
+                LightKind::Directional { direction } => {
+                    (direction, l.colour * l.intensity, l.shadows)
+                }
+                LightKind::Point { position, .. } => (
+                    position.normalize_or(Vec3::Y),
+                    l.colour * l.intensity,
+                    l.shadows,
+                ),
+            },
+            None => (Vec3::Y, Vec3::ZERO, Shadows::None),
+        }
+    }
+
+    /// Sky seen along `dir`: the scene's gradient plus a sun disc and glow.
+    #[must_use]
+    pub fn sky(&self, dir: Vec3) -> Vec3 {
+        let (sun, colour, _) = self.sun();
+        let s = dir.dot(sun).max(0.0);
+        self.scene.effects.sky.colour(dir) + colour * (0.06 * s.powi(8) + 0.5 * s.powi(600))
+    }
+
+    /// March `ray` over the terrain, stopping at the lake: the march result, and whether it
+    /// ended on the water (then `t` is the water's).
+    #[must_use]
+    pub fn trace(&self, ray: &Ray, settings: &MarchSettings) -> (MarchResult, bool) {
+        let land = &self.scene.sdf;
+        let water_t = if ray.dir.y < 0.0 && ray.origin.y > land.water_level {
+            (ray.origin.y - land.water_level) / -ray.dir.y
+        } else {
+            f32::INFINITY
+        };
+        let limited = MarchSettings {
+            max_distance: settings.max_distance.min(water_t),
+            ..*settings
+        };
+        let r = march_terrain(&land.terrain, ray, &limited, self.method);
+        if r.outcome == Outcome::Miss && water_t <= settings.max_distance {
+            let water = MarchResult {
+                outcome: Outcome::Hit,
+                t: water_t,
+                distance: 0.0,
+                ..r
+            };
+            return (water, true);
+        }
+        (r, false)
+    }
+
+    /// Linear colour of the ground at `p` seen from direction `v` (toward the eye).
+    fn ground(&self, p: Vec3, v: Vec3, shadows: bool, c: &mut Counters) -> Vec3 {
+        let land = &self.scene.sdf;
+        let g = land.terrain.shading_gradient(p.x, p.z);
+        let n = height_normal(g);
+        let w = land.ground_weights(Vec2::new(p.x, p.z), p.y, n);
+        let m = &self.scene.materials;
+        let albedo_of = |id: MaterialId| self.scene.material(id).albedo;
+        let _ = m;
+        let albedo = albedo_of(TerrainScene::ROCK) * w[0]
+            + albedo_of(TerrainScene::GRASS) * w[1]
+            + albedo_of(TerrainScene::SNOW) * w[2]
+            + albedo_of(TerrainScene::SAND) * w[3];
+        let (sun, sun_colour, mode) = self.sun();
+        let ndl = n.dot(sun).max(0.0);
+        let mut vis = 1.0;
+        if ndl > 0.0 && shadows && mode.casts() {
+            let k = match mode {
+                Shadows::Soft { k } | Shadows::Improved { k } => k,
+                _ => 1e4,
+            };
+            let origin = p + n * (2.0 * self.scene.march.threshold(0.0));
+            let (s, evals) = terrain_shadow(
+                &land.terrain,
+                origin,
+                sun,
+                k,
+                self.scene.effects.shadow_steps,
+            );
+            c.shadow_rays += 1;
+            c.sdf_evals += u64::from(evals);
+            c.shadow_evals += u64::from(evals);
+            vis = s;
+        }
+        let e = &self.scene.effects;
+        let sky_light = e.ambient * (0.6 + 0.4 * n.y);
+        let bounce = Vec3::new(0.05, 0.04, 0.03) * (1.0 - n.y).max(0.0);
+        let mut light = sun_colour * ndl * vis + sky_light + bounce;
+        // A little sheen on snow toward the sun.
+        let h = (sun + v).normalize_or(n);
+        light += sun_colour * w[2] * 0.15 * n.dot(h).max(0.0).powi(24) * vis;
+        albedo * light
+    }
+
+    /// Fog over `0..t` of `ray`: `(transmittance, fog colour with sun glare)`.
+    fn fog(&self, ray: &Ray, t: f32) -> (f32, Vec3) {
+        match self.scene.effects.fog {
+            Some(Fog::Height {
+                density,
+                falloff,
+                colour,
+            }) => {
+                let (sun, sun_colour, _) = self.sun();
+                let glare = ray.dir.dot(sun).max(0.0).powi(8);
+                let tint = colour + sun_colour * 0.08 * glare;
+                let depth = height_fog_depth(ray.origin, ray.dir, t, density, falloff);
+                ((-depth).exp(), tint)
+            }
+            Some(Fog::Exponential { density, colour }) => ((-density * t).exp(), colour),
+            None => (1.0, Vec3::ZERO),
+        }
+    }
+
+    /// Linear radiance along a primary `ray`.
+    pub fn radiance(&self, ray: &Ray, c: &mut Counters) -> Vec3 {
+        let settings = self.scene.march;
+        let (r, water) = self.trace(ray, &settings);
+        c.primary(&r);
+        let hit = r.outcome == Outcome::Hit
+            || (r.outcome == Outcome::StepLimit && r.distance.abs() <= 0.01 * r.t.max(1.0));
+        if !hit {
+            // The sky's horizon colour is the fog's: no fog over the sky itself.
+            return self.sky(ray.dir);
+        }
+        if r.outcome == Outcome::StepLimit {
+            c.near_hits += 1;
+        }
+        let p = ray.at(r.t);
+        let v = -ray.dir;
+        let local = if water {
+            self.water(p, ray, c)
+        } else {
+            c.sdf_evals += 1;
+            self.ground(p, v, true, c)
+        };
+        let (through, fog) = self.fog(ray, r.t);
+        local * through + fog * (1.0 - through)
+    }
+
+    /// The lake at `p`: deep colour, Fresnel-weighted reflection of the terrain and sky, a
+    /// sun glint.
+    fn water(&self, p: Vec3, ray: &Ray, c: &mut Counters) -> Vec3 {
+        let ripple = value_noise(Vec2::new(p.x, p.z) * 3.0).gradient * 0.015;
+        let n = Vec3::new(-ripple.x, 1.0, -ripple.y).normalize();
+        let v = -ray.dir;
+        let m = self.scene.material(TerrainScene::WATER);
+        let refl_dir = (ray.dir - 2.0 * ray.dir.dot(n) * n).normalize_or(Vec3::Y);
+        let refl_dir = Vec3::new(refl_dir.x, refl_dir.y.abs().max(1e-3), refl_dir.z);
+        let origin = p + Vec3::Y * 1e-3;
+        let rray = Ray {
+            origin,
+            dir: refl_dir,
+        };
+        // Reflections are rippled and dim: the faster bisection march, a coarser epsilon.
+        let settings = MarchSettings {
+            max_steps: 96,
+            relative_epsilon: 4.0 * self.scene.march.relative_epsilon,
+            ..self.scene.march
+        };
+        let r = march_terrain(
+            &self.scene.sdf.terrain,
+            &rray,
+            &settings,
+            TerrainMarch::BISECTION,
+        );
+        c.reflection_rays += 1;
+        c.sdf_evals += u64::from(r.evals);
+        c.reflection_evals += u64::from(r.evals);
+        let reflected = if r.outcome == Outcome::Hit {
+            let q = rray.at(r.t);
+            c.sdf_evals += 1;
+            c.reflection_evals += 1;
+            let col = self.ground(q, -refl_dir, false, c);
+            let (through, fog) = self.fog(&rray, r.t);
+            col * through + fog * (1.0 - through)
+        } else {
+            self.sky(refl_dir)
+        };
+        let fresnel = fresnel_schlick(n.dot(v).max(0.0), Vec3::splat(0.02));
+        let weight = (fresnel + Vec3::splat(m.reflectivity)).min(Vec3::ONE);
+        let (sun, sun_colour, _) = self.sun();
+        let h = (sun + v).normalize_or(n);
+        let glint = sun_colour * n.dot(h).max(0.0).powf(m.shininess.max(1.0)) * 0.6;
+        let body = m.albedo * (self.scene.effects.ambient * 2.0 + sun_colour * 0.1 * sun.y);
+        body * (Vec3::ONE - weight) + reflected * weight + glint
+    }
+
+    /// Tone map, gamma and vignette of a linear colour.
+    #[must_use]
+    pub fn display(&self, linear: Vec3, uv01: Vec2) -> Vec3 {
+        let e = &self.scene.effects;
+        let mapped = if e.tone_map { reinhard(linear) } else { linear };
+        let encoded = gamma(mapped, e.gamma);
+        match e.vignette {
+            Some(s) => vignette(encoded, uv01, s),
+            None => encoded,
+        }
+    }
+}
+
+impl PixelShader for TerrainShader<'_> {
+    #[inline]
+    fn shade(&self, x: u32, y: u32, width: u32, height: u32, c: &mut Counters) -> Vec3 {
+        let ray = self.scene.camera.ray_for_pixel(x, y, width, height);
+        let linear = self.radiance(&ray, c);
+        let uv01 = Vec2::new(
+            (x as f32 + 0.5) / width as f32,
+            (y as f32 + 0.5) / height as f32,
+        );
+        self.display(linear, uv01)
+    }
+
+    fn max_steps(&self) -> u32 {
+        self.scene.march.max_steps
+    }
+}
