@@ -3,7 +3,7 @@
 //! The slide's basic objects (plane, sphere, cylinder, box) seen through the matrix-free
 //! camera and marched with the slide's loop; a hit is coloured by its normal or by one light
 //! (lighting proper is chapter 3), a miss by the sky. Everything taught lives in `sdf-core`:
-//! [`sdf_core::scenes::BasicObjects`], [`sdf_core::march`], [`sdf_core::normals`],
+//! [`sdf_core::scenes::BasicObjects`], [`sdf_core::march`](mod@sdf_core::march), [`sdf_core::normals`],
 //! [`sdf_core::shading::SimpleShader`]. This crate wires flags, keys and the orbit.
 
 use clap::{Parser, ValueEnum};

@@ -5,9 +5,9 @@
 //!
 //! | module | slide |
 //! | --- | --- |
-//! | [`primitives2d`], [`march`] (`march_2d`) | ③ Grundlagen in 2D |
+//! | [`primitives2d`], [`march`](mod@march) (`march_2d`) | ③ Grundlagen in 2D |
 //! | [`ray`], [`camera`] | ④ Schritt nach 3D: the ray `ro + t * rd`, matrix-free projection |
-//! | [`march`], [`sdf`], [`primitives`], [`normals`] | ⑤ Kernalgorithmus & Objektdefinitionen |
+//! | [`march`](mod@march), [`sdf`], [`primitives`], [`normals`] | ⑤ Kernalgorithmus & Objektdefinitionen |
 //! | [`scene`], [`lighting`] | ⑥ Beleuchtungsmodelle: the scene model, Lambert, Blinn-Phong, PBR |
 //! | [`shadows`] | ⑦ Licht & Schatten: hard and soft shadows |
 //! | [`render`] | the render plan: only the effects a scene asks for |

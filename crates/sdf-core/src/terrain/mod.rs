@@ -15,7 +15,7 @@
 //! ([`TerrainMarch::Bounded`]), or larger steps with bisection of the bracketed crossing
 //! ([`TerrainMarch::Bisection`]), or the talk's overshooting step ([`TerrainMarch::Overshoot`],
 //! for comparison). All stop on the *height difference* `|y − h| < max(ε, ε_rel · t)`, never on
-//! `t`, and return the march's honest [`Outcome`].
+//! `t`, and return the march's honest [`Outcome`](crate::Outcome).
 
 use std::sync::Arc;
 
