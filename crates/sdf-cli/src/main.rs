@@ -3,7 +3,9 @@
 //! `sdf trace` marches one ray through a named scene and shows every step; `sdf bench`
 //! renders chapter scenes headless and prints their cost per frame.
 
+mod accuracy;
 mod bench;
+mod plot;
 mod trace;
 
 use std::process::ExitCode;
@@ -24,6 +26,8 @@ enum Command {
     Trace(trace::TraceArgs),
     /// Render chapter scenes headless for N frames and print what each frame costs.
     Bench(bench::BenchArgs),
+    /// Sweep march methods and epsilons over scenes: time, evaluations and error vs a reference.
+    Accuracy(accuracy::AccuracyArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +35,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Trace(args) => trace::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Accuracy(args) => accuracy::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
