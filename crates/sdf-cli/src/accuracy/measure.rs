@@ -5,9 +5,11 @@ use std::time::Instant;
 use rayon::prelude::*;
 use sdf_core::relaxed::march_relaxed;
 use sdf_core::shading::{gamma_encode, sky};
+use sdf_core::terrain::TerrainMarch;
 use sdf_core::{march, normal, Camera, MarchSettings, NormalMethod, Ray, Vec3};
 
 use super::scenes::AccScene;
+use super::terrain::{self, TERRAIN_MAX_STEPS};
 
 /// Step budget of every measured method.
 pub const MAX_STEPS: u32 = 256;
@@ -29,6 +31,10 @@ pub enum Method {
     Relaxed(f32),
     /// Textbook steps, stop when d < pixel_radius · t (the pixel's cone).
     Footprint,
+    /// `march_terrain` with the Lipschitz-bounded step (terrain scene only).
+    TerrainBounded,
+    /// `march_terrain` with half-height steps and bisection (terrain scene only).
+    TerrainBisection,
 }
 
 impl Method {
@@ -41,6 +47,18 @@ impl Method {
         Method::Footprint,
     ];
 
+    /// The terrain marches, in table order.
+    pub const TERRAIN: [Method; 2] = [Method::TerrainBounded, Method::TerrainBisection];
+
+    /// The terrain march of a terrain method.
+    pub fn terrain_march(self) -> Option<TerrainMarch> {
+        match self {
+            Method::TerrainBounded => Some(TerrainMarch::Bounded),
+            Method::TerrainBisection => Some(TerrainMarch::BISECTION),
+            _ => None,
+        }
+    }
+
     /// Name in the outputs.
     pub fn name(self) -> String {
         match self {
@@ -48,6 +66,8 @@ impl Method {
             Method::Factor09 => "factor-0.9".into(),
             Method::Relaxed(w) => format!("relaxed-{w}"),
             Method::Footprint => "footprint".into(),
+            Method::TerrainBounded => "terrain-bounded".into(),
+            Method::TerrainBisection => "terrain-bisection".into(),
         }
     }
 
@@ -70,6 +90,10 @@ impl Method {
             Method::Footprint => MarchSettings {
                 epsilon: FOOTPRINT_FLOOR,
                 relative_epsilon: pixel_radius,
+                ..base
+            },
+            Method::TerrainBounded | Method::TerrainBisection => MarchSettings {
+                max_steps: TERRAIN_MAX_STEPS,
                 ..base
             },
         }
@@ -133,6 +157,22 @@ pub fn render(scene: AccScene, method: Method, epsilon: f32, width: u32, height:
     let settings = method.settings(epsilon, pixel_radius(&camera, height));
     render_rows(width, height, |x, y| {
         let ray = camera.ray_for_pixel(x, y, width, height);
+        if let Some(tm) = method.terrain_march() {
+            let (r, hit) = terrain::trace(&ray, &settings, tm);
+            return Pixel {
+                t: hit.map(|h| h.0),
+                n: hit.map_or(Vec3::ZERO, |h| h.1),
+                colour: shade(&ray, hit),
+                steps: r.steps,
+                evals: r.evals
+                    + if hit.is_some() {
+                        terrain::NORMAL_EVALS
+                    } else {
+                        0
+                    },
+                step_limit: r.outcome == sdf_core::Outcome::StepLimit,
+            };
+        }
         let r = match method {
             Method::Relaxed(omega) => march_relaxed(&scene, &ray, &settings, omega),
             _ => march(&scene, &ray, &settings),

@@ -7,13 +7,21 @@
 //! followed by bisection on the sign of the SDF. Outputs `accuracy.csv`, `accuracy.md` and
 //! PNG plots into `--out`.
 //!
+//! The `terrain` scene is marched with `march_terrain` (methods `terrain-bounded` and
+//! `terrain-bisection`) against the bounded terrain march at epsilon 1e-6 + 1e-6·t with
+//! 200000 steps (see [`terrain`]). When `basic-objects` is swept, the normal-method table
+//! (forward / central / tetrahedron × h) goes into `normals.csv` and a section of
+//! `accuracy.md` (see [`normals`]).
+//!
 //! The `footprint` method stops when `d < pixel_radius · t` with
 //! `pixel_radius = (2 / height) / zoom · 0.5`, the half-angle of one pixel (1e-6 floor);
 //! it is not swept over epsilon.
 
 mod measure;
+mod normals;
 mod plots;
 mod scenes;
+mod terrain;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -35,10 +43,11 @@ pub struct AccuracyArgs {
     /// Output folder for accuracy.csv, accuracy.md and the plots (created if missing).
     #[arg(long, default_value = "accuracy-out")]
     out: PathBuf,
-    /// Small sweep for CI: 2 scenes, epsilons 1e-1, 1e-3, 1e-5, 160x90, 1 repeat.
+    /// Small sweep for CI: 2 scenes (sphere-plane, grazing-plane), epsilons 1e-1, 1e-3, 1e-5, 160x90, 1 repeat.
     #[arg(long)]
     quick: bool,
-    /// Comma-separated scenes: sphere-plane, grazing-plane, thin-torus, basic-objects, booleans.
+    /// Comma-separated scenes: sphere-plane, grazing-plane, thin-torus, basic-objects, booleans,
+    /// lighting, mirror-room, terrain.
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Image width (default 320; 160 with --quick).
@@ -93,14 +102,17 @@ pub fn run(args: &AccuracyArgs) -> Result<(), String> {
     let repeats = args.repeats.unwrap_or(if args.quick { 1 } else { 3 });
     prepare_out(&args.out)?;
 
-    let combos: Vec<(Method, f32)> = Method::ALL
-        .iter()
-        .flat_map(|&m| match m {
-            Method::Footprint => vec![(m, measure::FOOTPRINT_FLOOR)],
-            _ => epsilons.iter().map(|&e| (m, e)).collect(),
-        })
-        .collect();
-    let total = (scenes.len() * (combos.len() + 1)) as u64;
+    let combos = |scene: AccScene| -> Vec<(Method, f32)> {
+        scene
+            .methods()
+            .iter()
+            .flat_map(|&m| match m {
+                Method::Footprint => vec![(m, measure::FOOTPRINT_FLOOR)],
+                _ => epsilons.iter().map(|&e| (m, e)).collect(),
+            })
+            .collect()
+    };
+    let total: u64 = scenes.iter().map(|&s| combos(s).len() as u64 + 1).sum();
     let bar = if args.quick {
         ProgressBar::hidden()
     } else {
@@ -116,12 +128,16 @@ pub fn run(args: &AccuracyArgs) -> Result<(), String> {
         drop(render(first, Method::Textbook, 1e-3, width, height));
     }
     let mut rows = Vec::new();
+    let mut normal_rows = Vec::new();
     for &scene in &scenes {
         bar.set_message(format!("{} reference", scene.name()));
         let reference = render_reference(scene, width, height);
         bar.inc(1);
+        if scene == normals::SCENE {
+            normal_rows = normals::measure(&reference, width, height);
+        }
         let pr = pixel_radius(&scene.camera(), height);
-        for &(method, eps) in &combos {
+        for (method, eps) in combos(scene) {
             bar.set_message(format!("{} {} {eps:e}", scene.name(), method.name()));
             let (ms, frame) = timed(repeats, || render(scene, method, eps, width, height));
             let settings = method.settings(eps, pr);
@@ -140,7 +156,14 @@ pub fn run(args: &AccuracyArgs) -> Result<(), String> {
 
     let csv = csv(&rows, width, height);
     write_text(&args.out.join("accuracy.csv"), &csv)?;
-    let md = markdown(&rows, &scenes, width, height, repeats);
+    let mut md = markdown(&rows, &scenes, width, height, repeats);
+    if !normal_rows.is_empty() {
+        md.push_str(&normals::markdown(&normal_rows));
+        write_text(
+            &args.out.join("normals.csv"),
+            &normals::csv(&normal_rows, width, height),
+        )?;
+    }
     write_text(&args.out.join("accuracy.md"), &md)?;
     let plots = plots::write(&args.out, &rows, &scenes)?;
     print!("{md}");
@@ -204,15 +227,12 @@ fn markdown(rows: &[Row], scenes: &[AccScene], width: u32, height: u32, repeats:
     let _ = writeln!(
         s,
         "{width}x{height}, median of {repeats} render(s). Evaluations include the 6 of the \
-         central-difference normal on a hit. Errors against the reference over pixels both \
+         central-difference normal on a hit (terrain: the 1 of the analytic fbm gradient, and \
+         evaluations are height evaluations). Errors against the reference over pixels both \
          hit; footprint epsilon is relative (pixel half-angle) over a 1e-6 floor.\n"
     );
     for scene in scenes {
-        let reference = if scene.is_analytic() {
-            "analytic"
-        } else {
-            "fine march + bisection"
-        };
+        let reference = scene.reference_name();
         let _ = writeln!(s, "## {} (reference: {reference})\n", scene.name());
         s.push_str(
             "| method | epsilon | ms/frame | evals/px mean | p99 | max | steps/px | step limit % \

@@ -1,9 +1,10 @@
 //! The scenes `sdf accuracy` measures, their cameras and their reference intersections.
 
+use super::measure::Method;
 use sdf_core::analytic::{ray_plane, ray_sphere};
 use sdf_core::march::march_along;
 use sdf_core::primitives::{sd_plane, sd_sphere, sd_torus};
-use sdf_core::scenes::{BasicObjects, BooleansScene};
+use sdf_core::scenes::{BasicObjects, BooleansScene, MirrorRoom, PbrPlayground};
 use sdf_core::{normal, Camera, MarchSettings, NormalMethod, Outcome, Ray, Sdf, Vec3};
 
 /// Centre of the sphere in `sphere-plane` (radius 1, resting on the plane y = 0).
@@ -22,16 +23,26 @@ pub enum AccScene {
     BasicObjects,
     /// Chapter 6's CSG scene with creases (reference: fine march).
     Booleans,
+    /// The lighting chapter's PBR playground, default orbit camera (reference: fine march).
+    Lighting,
+    /// The mirror room at time 0, camera inside the room (reference: fine march).
+    MirrorRoom,
+    /// Chapter 7's fbm landscape and lake, marched as a height field (reference: bounded
+    /// terrain march at epsilon 1e-6).
+    Terrain,
 }
 
 impl AccScene {
     /// Every scene, in the order of the full sweep.
-    pub const ALL: [AccScene; 5] = [
+    pub const ALL: [AccScene; 8] = [
         AccScene::SpherePlane,
         AccScene::GrazingPlane,
         AccScene::ThinTorus,
         AccScene::BasicObjects,
         AccScene::Booleans,
+        AccScene::Lighting,
+        AccScene::MirrorRoom,
+        AccScene::Terrain,
     ];
 
     /// The scenes of `--quick`.
@@ -45,6 +56,9 @@ impl AccScene {
             AccScene::ThinTorus => "thin-torus",
             AccScene::BasicObjects => "basic-objects",
             AccScene::Booleans => "booleans",
+            AccScene::Lighting => "lighting",
+            AccScene::MirrorRoom => "mirror-room",
+            AccScene::Terrain => "terrain",
         }
     }
 
@@ -75,12 +89,37 @@ impl AccScene {
             AccScene::ThinTorus => cam(Vec3::new(0.0, 1.4, -2.6), Vec3::ZERO, 1.6),
             AccScene::BasicObjects => BasicObjects::camera(),
             AccScene::Booleans => BooleansScene::camera(),
+            AccScene::Lighting => PbrPlayground::orbit()
+                .camera()
+                .expect("default orbit is valid"),
+            AccScene::MirrorRoom => MirrorRoom::orbit()
+                .camera()
+                .expect("default orbit is valid"),
+            AccScene::Terrain => super::terrain::camera(),
         }
     }
 
     /// True where the reference is a closed-form intersection.
     pub const fn is_analytic(self) -> bool {
         matches!(self, AccScene::SpherePlane | AccScene::GrazingPlane)
+    }
+
+    /// How the reference is computed, for the markdown headings.
+    pub const fn reference_name(self) -> &'static str {
+        match self {
+            AccScene::SpherePlane | AccScene::GrazingPlane => "analytic",
+            AccScene::Terrain => "bounded terrain march, epsilon 1e-6 + 1e-6·t, 200000 steps",
+            _ => "fine march + bisection",
+        }
+    }
+
+    /// The march methods measured on this scene: the terrain marches on `terrain`, the
+    /// generic ones elsewhere.
+    pub const fn methods(self) -> &'static [Method] {
+        match self {
+            AccScene::Terrain => &Method::TERRAIN,
+            _ => &Method::ALL,
+        }
     }
 
     /// Analytic hit `(t, normal)` within `max_distance`, for analytic scenes.
@@ -106,6 +145,8 @@ impl AccScene {
     pub fn reference(self, ray: &Ray, max_distance: f32) -> Option<(f32, Vec3)> {
         if self.is_analytic() {
             self.analytic(ray, max_distance)
+        } else if self == AccScene::Terrain {
+            super::terrain::reference(ray, max_distance)
         } else {
             fine_reference(&self, ray, max_distance)
         }
@@ -121,6 +162,9 @@ impl Sdf for AccScene {
             AccScene::ThinTorus => sd_torus(p, 1.0, 0.02),
             AccScene::BasicObjects => BasicObjects.distance(p),
             AccScene::Booleans => BooleansScene::default().distance(p),
+            AccScene::Lighting => PbrPlayground.distance(p),
+            AccScene::MirrorRoom => MirrorRoom { time: 0.0 }.distance(p),
+            AccScene::Terrain => super::terrain::landscape().distance(p),
         }
     }
 }
