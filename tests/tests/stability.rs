@@ -934,6 +934,7 @@ fn terrain() -> Vec<Row> {
         max_steps: 60_000,
         max_distance: 12.0,
         step_factor: 1.0,
+        relaxation: 1.0,
     };
     for half_width in [0.02_f32, 0.002] {
         let ridge = Ridge {
@@ -994,6 +995,7 @@ fn terrain() -> Vec<Row> {
         max_steps: 5000,
         max_distance: 90.0,
         step_factor: 1.0,
+        relaxation: 1.0,
     };
     let mut m = Vec::new();
     let mut worst = 0.0_f32;

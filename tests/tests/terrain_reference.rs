@@ -187,6 +187,7 @@ fn bounded_and_bisection_match_the_reference_and_the_talks_step_does_not() {
         max_steps: 5000,
         max_distance: MAX_DISTANCE,
         step_factor: 1.0,
+        relaxation: 1.0,
     };
     let chapter = MarchSettings {
         max_distance: MAX_DISTANCE,

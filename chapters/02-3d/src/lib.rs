@@ -153,6 +153,10 @@ impl Chapter for BasicObjectsChapter {
         self.orbit.drag(dx, dy, 0.005);
     }
 
+    fn march_settings(&mut self) -> Option<&mut sdf_core::MarchSettings> {
+        Some(&mut self.shader.march)
+    }
+
     fn status(&self) -> String {
         format!("{:?} | {:?} normals", self.shader.mode, self.shader.normals).to_lowercase()
     }

@@ -135,6 +135,22 @@ fn window_shows_the_frame_and_escape_closes_it() {
         "H did not change the picture"
     );
 
+    // The accuracy keys: ] multiplies epsilon by 10, R turns on over-relaxation; the title
+    // shows the settings and the evaluations per pixel.
+    assert!(
+        w.title().contains("eps 1e-3 textbook") && w.title().contains("evals/px"),
+        "{}",
+        w.title()
+    );
+    w.press("bracketright");
+    w.press("r");
+    std::thread::sleep(Duration::from_millis(900));
+    assert!(
+        w.title().contains("eps 1e-2 relaxed 1.6"),
+        "title after ] and R: {}",
+        w.title()
+    );
+
     w.press("Escape");
     let (status, err) = w.wait_exit(Duration::from_secs(10));
     assert!(status.success(), "exit {status}: {err}");

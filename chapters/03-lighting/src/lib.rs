@@ -218,6 +218,13 @@ impl Chapter for Demo {
         self.orbit.drag(dx, dy, 0.005);
     }
 
+    fn march_settings(&mut self) -> Option<&mut sdf_core::MarchSettings> {
+        Some(match self.which {
+            Which::Playground => &mut self.playground.march,
+            Which::BasicObjects => &mut self.basic.march,
+        })
+    }
+
     fn status(&self) -> String {
         let scene = match self.which {
             Which::Playground => "playground",

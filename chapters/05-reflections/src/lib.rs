@@ -89,6 +89,10 @@ impl Chapter for Demo {
         self.orbit.drag(dx, dy, 0.005);
     }
 
+    fn march_settings(&mut self) -> Option<&mut sdf_core::MarchSettings> {
+        Some(&mut self.scene.march)
+    }
+
     fn status(&self) -> String {
         let r = &self.scene.effects.reflections;
         format!(

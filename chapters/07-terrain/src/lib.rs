@@ -195,6 +195,10 @@ impl Chapter for Demo {
         }
     }
 
+    fn march_settings(&mut self) -> Option<&mut sdf_core::MarchSettings> {
+        Some(&mut self.scene.march)
+    }
+
     fn status(&self) -> String {
         let t = &self.scene.sdf.terrain;
         match t {

@@ -72,6 +72,13 @@ pub trait Chapter {
     fn status(&self) -> String {
         String::new()
     }
+
+    /// The march settings of the primary rays, for the runtime's accuracy keys (`[` and `]`
+    /// divide or multiply epsilon by 10, R toggles over-relaxation, P the pixel-footprint
+    /// epsilon). `None` (the default) switches those keys off.
+    fn march_settings(&mut self) -> Option<&mut sdf_core::MarchSettings> {
+        None
+    }
 }
 
 /// Run a chapter as its flags say: one headless frame to `--png`, or the window.

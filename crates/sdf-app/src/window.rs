@@ -33,6 +33,45 @@ impl InputCallback for KeyQueue {
     }
 }
 
+/// Apply one of the accuracy keys to `m`; returns the new settings as a line to print.
+/// `[` divides epsilon by 10 (down to 1e-7), `]` multiplies it by 10 (up to 1), R toggles
+/// over-relaxation (omega 1.6), P toggles the pixel-footprint epsilon (`1 / height`, about one
+/// pixel's half-angle at zoom 1).
+#[must_use]
+pub fn accuracy_key(m: &mut sdf_core::MarchSettings, key: Key, height: u32) -> String {
+    match key {
+        Key::LeftBracket => m.epsilon = (m.epsilon / 10.0).max(1e-7),
+        Key::RightBracket => m.epsilon = (m.epsilon * 10.0).min(1.0),
+        Key::R => m.relaxation = if m.relaxation > 1.0 { 1.0 } else { 1.6 },
+        Key::P => {
+            m.relative_epsilon = if m.relative_epsilon > 0.0 {
+                0.0
+            } else {
+                1.0 / height.max(1) as f32
+            }
+        }
+        _ => {}
+    }
+    march_label(m)
+}
+
+/// The march settings as the title shows them: `eps 1e-3 textbook`, `eps 1e-3 relaxed 1.6`,
+/// and `+ footprint` when the pixel-footprint epsilon is on.
+#[must_use]
+pub fn march_label(m: &sdf_core::MarchSettings) -> String {
+    let method = if m.relaxation > 1.0 {
+        format!("relaxed {:.1}", m.relaxation)
+    } else {
+        "textbook".to_string()
+    };
+    let footprint = if m.relative_epsilon > 0.0 {
+        " + footprint"
+    } else {
+        ""
+    };
+    format!("eps {:.0e} {method}{footprint}", m.epsilon)
+}
+
 /// Open the window and run the chapter until ESC or the window is closed.
 pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), String> {
     if std::env::var_os("DISPLAY").map_or(true, |d| d.is_empty()) {
@@ -81,10 +120,20 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
         let keys: Vec<Key> = pressed.borrow_mut().drain(..).collect();
         for key in keys {
             dirty = true;
+            // Show the key's effect in the title at once, even when paused (no later frame
+            // would refresh it).
+            last_title = Instant::now() - Duration::from_secs(1);
             match key {
                 Key::Escape => break 'frames,
                 Key::Space => paused = !paused,
                 Key::H if chapter.has_heat_map() => heat = !heat,
+                Key::LeftBracket | Key::RightBracket | Key::R | Key::P
+                    if chapter.march_settings().is_some() =>
+                {
+                    if let Some(m) = chapter.march_settings() {
+                        eprintln!("{}", accuracy_key(m, key, args.height));
+                    }
+                }
                 other => {
                     if let Some(msg) = chapter.key(other) {
                         eprintln!("{msg}");
@@ -143,6 +192,15 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
                 ms_avg,
                 stats.steps_mean
             );
+            let pixels = f64::from(args.width) * f64::from(args.height);
+            title.push_str(&format!(
+                " | {:.1} evals/px",
+                stats.sdf_evals as f64 / pixels
+            ));
+            if let Some(m) = chapter.march_settings() {
+                title.push_str(" | ");
+                title.push_str(&march_label(m));
+            }
             let status = chapter.status();
             if !status.is_empty() {
                 title.push_str(" | ");
@@ -166,4 +224,40 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
         output::write_stats(path, stats)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accuracy_keys_change_the_settings_and_the_label_says_so() {
+        let mut m = sdf_core::MarchSettings::default();
+        assert_eq!(march_label(&m), "eps 1e-3 textbook");
+        assert_eq!(
+            accuracy_key(&mut m, Key::RightBracket, 360),
+            "eps 1e-2 textbook"
+        );
+        accuracy_key(&mut m, Key::LeftBracket, 360);
+        accuracy_key(&mut m, Key::LeftBracket, 360);
+        assert!((m.epsilon - 1e-4).abs() < 1e-9);
+        assert_eq!(accuracy_key(&mut m, Key::R, 360), "eps 1e-4 relaxed 1.6");
+        assert!(m.validate().is_ok());
+        assert_eq!(
+            accuracy_key(&mut m, Key::P, 360),
+            "eps 1e-4 relaxed 1.6 + footprint"
+        );
+        assert!((m.relative_epsilon - 1.0 / 360.0).abs() < 1e-9);
+        accuracy_key(&mut m, Key::R, 360);
+        accuracy_key(&mut m, Key::P, 360);
+        assert_eq!(march_label(&m), "eps 1e-4 textbook");
+        for _ in 0..20 {
+            accuracy_key(&mut m, Key::LeftBracket, 360);
+        }
+        assert!(
+            m.epsilon >= 1e-7 && m.validate().is_ok(),
+            "epsilon stays valid: {}",
+            m.epsilon
+        );
+    }
 }

@@ -82,6 +82,7 @@ pub fn run(args: &TraceArgs) -> Result<(), String> {
         max_steps: args.max_steps,
         max_distance: args.max_distance,
         step_factor: args.step_factor,
+        relaxation: 1.0,
     };
     settings.validate()?;
     let ray = Ray::new(args.origin, args.dir)

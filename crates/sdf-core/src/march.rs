@@ -70,6 +70,10 @@ pub struct MarchSettings {
     pub max_distance: f32,
     /// Each step moves `step_factor * d`; below 1 for bound or distorted SDFs. In `(0, 2)`.
     pub step_factor: f32,
+    /// Over-relaxation `omega` in `[1, 2)`: above 1, [`march`] uses
+    /// [`crate::relaxed::march_relaxed`] (step `omega * d` with the safe fallback) instead of
+    /// the textbook loop. 1 (the default) is Hart's loop.
+    pub relaxation: f32,
 }
 
 impl Default for MarchSettings {
@@ -82,6 +86,7 @@ impl Default for MarchSettings {
             max_steps: 128,
             max_distance: 100.0,
             step_factor: 0.95,
+            relaxation: 1.0,
         }
     }
 }
@@ -241,10 +246,14 @@ where
     }
 }
 
-/// Sphere-trace `sdf` along `ray` (the slide's `raymarch(ro, rd)`).
+/// Sphere-trace `sdf` along `ray` (the slide's `raymarch(ro, rd)`). With
+/// `settings.relaxation > 1` this is the over-relaxed march of [`crate::relaxed`].
 #[inline]
 #[must_use]
 pub fn march<S: Sdf + ?Sized>(sdf: &S, ray: &Ray, settings: &MarchSettings) -> MarchResult {
+    if settings.relaxation > 1.0 {
+        return crate::relaxed::march_relaxed(sdf, ray, settings, settings.relaxation);
+    }
     march_along(|t| sdf.distance(ray.at(t)), settings, |_, _| {})
 }
 

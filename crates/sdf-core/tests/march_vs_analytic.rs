@@ -62,6 +62,7 @@ fn settings(step_factor: f32) -> MarchSettings {
         max_steps: 20_000,
         max_distance: MAX_DISTANCE,
         step_factor,
+        relaxation: 1.0,
     }
 }
 

@@ -311,6 +311,7 @@ fn settings() -> impl Strategy<Value = MarchSettings> {
             max_steps: steps,
             max_distance: 10f64.powf(dist) as f32,
             step_factor: sf,
+            relaxation: 1.0,
         })
 }
 

@@ -80,6 +80,7 @@ impl Method {
             max_steps: MAX_STEPS,
             max_distance: MAX_DISTANCE,
             step_factor: 1.0,
+            relaxation: 1.0,
         };
         match self {
             Method::Textbook | Method::Relaxed(_) => base,

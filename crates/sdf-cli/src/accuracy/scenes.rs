@@ -185,6 +185,7 @@ pub fn fine_reference<S: Sdf + ?Sized>(
         max_steps: 20_000,
         max_distance,
         step_factor: 0.5,
+        relaxation: 1.0,
     };
     let f = |t: f32| sdf.distance(ray.at(t));
     let r = march_along(f, &settings, |_, _| {});

@@ -73,6 +73,7 @@ pub fn reference(ray: &Ray, max_distance: f32) -> Option<(f32, Vec3)> {
         max_steps: REFERENCE_STEPS,
         max_distance,
         step_factor: 1.0,
+        relaxation: 1.0,
     };
     trace(ray, &settings, TerrainMarch::Bounded).1
 }

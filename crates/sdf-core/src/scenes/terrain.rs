@@ -178,6 +178,7 @@ impl TerrainScene {
                 max_steps: 400,
                 max_distance: 90.0,
                 step_factor: 1.0,
+                relaxation: 1.0,
             },
             normals: NormalMethod::Central,
             effects: Effects {

@@ -191,6 +191,7 @@ mod tests {
             max_steps: 2000,
             max_distance: 80.0,
             step_factor: 1.0,
+            relaxation: 1.0,
         }
     }
 
