@@ -106,3 +106,74 @@ fn the_pixel_footprint_epsilon_saves_evaluations_on_a_wide_scene() {
         "the footprint never makes more rays run out"
     );
 }
+
+/// Every method agrees with the closed-form sphere within its stated error: textbook and
+/// relaxed within `eps / |n·d|` of the surface, the pixel footprint within
+/// `relative_epsilon · t / |n·d|` (it stops once the distance is below that).
+#[test]
+fn every_method_agrees_with_the_closed_form_within_its_stated_error() {
+    use sdf_core::analytic::ray_sphere;
+    use sdf_core::primitives::sd_sphere;
+    let sphere = |p: Vec3| sd_sphere(p, 1.0);
+    let base = MarchSettings {
+        step_factor: 1.0,
+        max_steps: 2000,
+        ..MarchSettings::default()
+    };
+    let methods = [
+        ("textbook", base),
+        (
+            "relaxed-1.6",
+            MarchSettings {
+                relaxation: 1.6,
+                ..base
+            },
+        ),
+        (
+            "footprint",
+            MarchSettings {
+                relative_epsilon: 1.0 / 180.0,
+                ..base
+            },
+        ),
+    ];
+    let mut checked = 0;
+    for i in 0..4000 {
+        let a = i as f32 * 2.399_963; // golden-angle spiral of origins around the sphere
+        let z = 1.0 - 2.0 * ((i as f32 + 0.5) / 4000.0);
+        let dir_out = Vec3::new(
+            a.cos() * (1.0 - z * z).sqrt(),
+            z,
+            a.sin() * (1.0 - z * z).sqrt(),
+        );
+        let origin = dir_out * (3.0 + (i % 7) as f32);
+        let target = Vec3::new(
+            ((i * 37) % 100) as f32 / 100.0 - 0.5,
+            ((i * 53) % 100) as f32 / 100.0 - 0.5,
+            0.0,
+        ) * 1.8;
+        let Some(ray) = Ray::new(origin, target - origin) else {
+            continue;
+        };
+        let Some(t) = ray_sphere(&ray, Vec3::ZERO, 1.0) else {
+            continue;
+        };
+        let n = ray.at(t).normalize();
+        let cos = n.dot(ray.dir).abs();
+        if cos < 0.05 {
+            continue; // the tangent band, where hit and miss are both honest answers
+        }
+        for (name, s) in methods {
+            let r = march(&sphere, &ray, &s);
+            assert_eq!(r.outcome, Outcome::Hit, "{name}: {ray:?}");
+            let stated = s.threshold(t) / cos + 1e-5 * t;
+            assert!(
+                r.t <= t + 1e-5 * t && t - r.t <= stated,
+                "{name}: t {} vs {t}, stated {stated}",
+                r.t
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 2000, "{checked}");
+}
