@@ -10,10 +10,10 @@ use glam::{Vec2, Vec3};
 
 use crate::camera::Camera;
 use crate::counters::Counters;
-use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, gamma, lambert, reinhard};
+use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, lambert};
 use crate::march::{march, MarchSettings, Outcome};
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
-use crate::post::{fog_exponential_amount, height_fog_depth, vignette};
+use crate::post::{fog_exponential_amount, height_fog_depth};
 use crate::ray::Ray;
 use crate::scene::{Fog, Material, Scene, ShadingModel, Shadows, MAX_LIGHTS};
 use crate::sdf::Sdf;
@@ -313,13 +313,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     #[inline]
     #[must_use]
     pub fn display(&self, linear: Vec3, uv01: Vec2) -> Vec3 {
-        let e = &self.scene.effects;
-        let mapped = if e.tone_map { reinhard(linear) } else { linear };
-        let encoded = gamma(mapped, e.gamma);
-        match e.vignette {
-            Some(strength) => vignette(encoded, uv01, strength),
-            None => encoded,
-        }
+        self.scene.effects.display(linear, uv01)
     }
 
     /// The scene's camera.

@@ -1,6 +1,9 @@
 //! The effects a scene asks for: lighting model, fog, sky, reflections, post effects.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+
+use crate::lighting::{gamma, reinhard};
+use crate::post::vignette;
 
 /// The lighting model of the talk's sequence (slide ⑥).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -160,6 +163,25 @@ impl Default for Effects {
             gamma: 2.2,
             sky: Sky::default(),
             shadow_steps: 64,
+        }
+    }
+}
+
+impl Effects {
+    /// The display steps on a linear colour, in order: Reinhard tone map (if asked for),
+    /// gamma encoding, vignette (if asked for; `uv01` is the pixel in `[0, 1]²`).
+    #[inline]
+    #[must_use]
+    pub fn display(&self, linear: Vec3, uv01: Vec2) -> Vec3 {
+        let mapped = if self.tone_map {
+            reinhard(linear)
+        } else {
+            linear
+        };
+        let encoded = gamma(mapped, self.gamma);
+        match self.vignette {
+            Some(strength) => vignette(encoded, uv01, strength),
+            None => encoded,
         }
     }
 }

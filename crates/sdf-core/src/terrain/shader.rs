@@ -3,10 +3,10 @@
 use glam::{Vec2, Vec3};
 
 use crate::counters::Counters;
-use crate::lighting::{fresnel_schlick, gamma, reinhard};
+use crate::lighting::fresnel_schlick;
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::noise::value_noise;
-use crate::post::{height_fog_depth, vignette};
+use crate::post::height_fog_depth;
 use crate::ray::Ray;
 use crate::scene::{Fog, LightKind, Scene, Shadows};
 use crate::scenes::TerrainScene;
@@ -258,13 +258,7 @@ impl<'a> TerrainShader<'a> {
     /// Tone map, gamma and vignette of a linear colour.
     #[must_use]
     pub fn display(&self, linear: Vec3, uv01: Vec2) -> Vec3 {
-        let e = &self.scene.effects;
-        let mapped = if e.tone_map { reinhard(linear) } else { linear };
-        let encoded = gamma(mapped, e.gamma);
-        match e.vignette {
-            Some(s) => vignette(encoded, uv01, s),
-            None => encoded,
-        }
+        self.scene.effects.display(linear, uv01)
     }
 }
 
