@@ -6,7 +6,6 @@
 //! about one pixel, with a smoothstep over the pixel size. The march, the markers and the
 //! text are vector graphics drawn over that with tiny-skia.
 
-use font8x8::{UnicodeFonts, BASIC_FONTS};
 use rayon::prelude::*;
 use sdf_core::shading::heat_colour;
 use sdf_core::{march_2d, Counters, MarchSettings, Outcome};
@@ -243,28 +242,13 @@ fn dot(pixmap: &mut Pixmap, x: f32, y: f32, r: f32, (cr, cg, cb): (u8, u8, u8), 
 /// top-left corner at `(x, y)`. Characters without a glyph are left blank.
 pub fn draw_text(pixmap: &mut Pixmap, x: f32, y: f32, scale: f32, text: &str, colour: Color) {
     let mut pb = PathBuilder::new();
-    for (i, ch) in text.chars().enumerate() {
-        let Some(glyph) = BASIC_FONTS.get(ch) else {
-            continue;
-        };
-        let gx = x + i as f32 * 8.0 * scale;
-        for (row, bits) in glyph.iter().enumerate() {
-            // Merge runs of set bits (bit 0 is the leftmost pixel) into one rect.
-            let mut col = 0;
-            while col < 8 {
-                if bits & (1 << col) == 0 {
-                    col += 1;
-                    continue;
-                }
-                let run0 = col;
-                while col < 8 && bits & (1 << col) != 0 {
-                    col += 1;
-                }
-                let (rx, ry) = (gx + run0 as f32 * scale, y + row as f32 * scale);
-                if let Some(r) = Rect::from_xywh(rx, ry, (col - run0) as f32 * scale, scale) {
-                    pb.push_rect(r);
-                }
-            }
+    for (i, c0, c1, row) in sdf_app::text::glyph_runs(text) {
+        let (rx, ry) = (
+            x + (i as f32 * 8.0 + c0 as f32) * scale,
+            y + row as f32 * scale,
+        );
+        if let Some(r) = Rect::from_xywh(rx, ry, (c1 - c0) as f32 * scale, scale) {
+            pb.push_rect(r);
         }
     }
     if let Some(path) = pb.finish() {

@@ -18,6 +18,7 @@ pub mod args;
 pub mod frame;
 pub mod output;
 pub mod stats;
+pub mod text;
 pub mod window;
 
 pub use args::CommonArgs;

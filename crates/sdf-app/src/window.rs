@@ -37,7 +37,6 @@ impl InputCallback for KeyQueue {
 /// `[` divides epsilon by 10 (down to 1e-7), `]` multiplies it by 10 (up to 1), R toggles
 /// over-relaxation (omega 1.6), P toggles the pixel-footprint epsilon (`1 / height`, about one
 /// pixel's half-angle at zoom 1).
-#[must_use]
 pub fn accuracy_key(m: &mut sdf_core::MarchSettings, key: Key, height: u32) -> String {
     match key {
         Key::LeftBracket => m.epsilon = (m.epsilon / 10.0).max(1e-7),

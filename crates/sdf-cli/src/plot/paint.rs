@@ -1,6 +1,5 @@
 //! Painting: grid, axes, curves, markers, legend and font8x8 text into a tiny-skia pixmap.
 
-use font8x8::UnicodeFonts;
 use tiny_skia::{FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 use super::*;
@@ -250,15 +249,6 @@ pub(super) fn marker(pm: &mut Pixmap, series: usize, x: f32, y: f32, r: f32, rgb
     }
 }
 
-/// The glyph of `c`, from the basic, Latin-1, Greek or box-drawing sets.
-pub(super) fn glyph(c: char) -> Option<[u8; 8]> {
-    font8x8::BASIC_FONTS
-        .get(c)
-        .or_else(|| font8x8::LATIN_FONTS.get(c))
-        .or_else(|| font8x8::GREEK_FONTS.get(c))
-        .or_else(|| font8x8::BOX_FONTS.get(c))
-}
-
 /// Pixel width of `text` at `scale`.
 pub(super) fn text_width(text: &str, scale: f32) -> f32 {
     text.chars().count() as f32 * 8.0 * scale
@@ -302,26 +292,9 @@ pub(super) fn draw_glyphs(
     place: impl Fn(usize, u32, u32, usize) -> Option<Rect>,
 ) {
     let mut pb = PathBuilder::new();
-    for (i, c) in text.chars().enumerate() {
-        let Some(g) = glyph(c) else {
-            continue;
-        };
-        for (row, bits) in g.iter().enumerate() {
-            // Merge runs of set bits (bit 0 is the leftmost pixel) into one rect.
-            let mut col = 0;
-            while col < 8 {
-                if bits & (1 << col) == 0 {
-                    col += 1;
-                    continue;
-                }
-                let run0 = col;
-                while col < 8 && bits & (1 << col) != 0 {
-                    col += 1;
-                }
-                if let Some(r) = place(i, run0, col, row) {
-                    pb.push_rect(r);
-                }
-            }
+    for (i, c0, c1, row) in sdf_app::text::glyph_runs(text) {
+        if let Some(r) = place(i, c0, c1, row) {
+            pb.push_rect(r);
         }
     }
     if let Some(path) = pb.finish() {
