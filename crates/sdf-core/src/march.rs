@@ -154,6 +154,25 @@ pub struct MarchResult {
 }
 
 impl MarchResult {
+    /// A march that stopped with `outcome` at `t` after `steps` steps of one evaluation each,
+    /// the last distance being `distance`.
+    #[inline]
+    #[must_use]
+    pub(crate) const fn stopped(
+        outcome: Outcome,
+        t: f32,
+        steps: u32,
+        distance: f32,
+    ) -> MarchResult {
+        MarchResult {
+            outcome,
+            t,
+            steps,
+            evals: steps,
+            distance,
+        }
+    }
+
     /// True when the march found a surface.
     #[inline]
     #[must_use]
@@ -180,34 +199,16 @@ where
     for step in 1..=settings.max_steps {
         let d = distance_at(t);
         if d.is_nan() {
-            return MarchResult {
-                outcome: Outcome::Invalid,
-                t,
-                steps: step,
-                evals: step,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Invalid, t, step, last);
         }
         observe(t, d);
         last = finite(d);
         let threshold = settings.threshold(t);
         if step == 1 && d <= -threshold {
-            return MarchResult {
-                outcome: Outcome::Inside,
-                t,
-                steps: step,
-                evals: step,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Inside, t, step, last);
         }
         if d < threshold {
-            return MarchResult {
-                outcome: Outcome::Hit,
-                t,
-                steps: step,
-                evals: step,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Hit, t, step, last);
         }
         let next = t + d * settings.step_factor;
         if !(next <= settings.max_distance) {
@@ -216,34 +217,16 @@ where
             } else {
                 settings.max_distance
             };
-            return MarchResult {
-                outcome: Outcome::Miss,
-                t,
-                steps: step,
-                evals: step,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Miss, t, step, last);
         }
         if next == t {
             // The step is below f32 resolution at this t: no further progress is possible.
-            return MarchResult {
-                outcome: Outcome::StepLimit,
-                t,
-                steps: step,
-                evals: step,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::StepLimit, t, step, last);
         }
         t = next;
     }
     let n = settings.max_steps;
-    MarchResult {
-        outcome: Outcome::StepLimit,
-        t,
-        steps: n,
-        evals: n,
-        distance: last,
-    }
+    MarchResult::stopped(Outcome::StepLimit, t, n, last)
 }
 
 /// Sphere-trace `sdf` along `ray` (the slide's `raymarch(ro, rd)`). With

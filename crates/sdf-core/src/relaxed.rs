@@ -49,25 +49,13 @@ where
     for i in 1..=settings.max_steps {
         let d = distance_at(t);
         if d.is_nan() {
-            return MarchResult {
-                outcome: Outcome::Invalid,
-                t,
-                steps: i,
-                evals: i,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Invalid, t, i, last);
         }
         observe(t, d);
         last = finite(d);
         let threshold = settings.threshold(t);
         if i == 1 && d <= -threshold {
-            return MarchResult {
-                outcome: Outcome::Inside,
-                t,
-                steps: i,
-                evals: i,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Inside, t, i, last);
         }
         // Did the relaxed step leave a gap between the two empty spheres?
         if omega > 1.0 && i > 1 && prev_d.abs() + d.abs() < step {
@@ -75,24 +63,12 @@ where
             t = prev_t + prev_d;
             step = prev_d;
             if !(t <= settings.max_distance) {
-                return MarchResult {
-                    outcome: Outcome::Miss,
-                    t,
-                    steps: i,
-                    evals: i,
-                    distance: last,
-                };
+                return MarchResult::stopped(Outcome::Miss, t, i, last);
             }
             continue;
         }
         if d < threshold {
-            return MarchResult {
-                outcome: Outcome::Hit,
-                t,
-                steps: i,
-                evals: i,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::Hit, t, i, last);
         }
         let error = d / t.max(f32::MIN_POSITIVE);
         if error < best.0 {
@@ -110,13 +86,7 @@ where
                 } else {
                     settings.max_distance
                 };
-                return MarchResult {
-                    outcome: Outcome::Miss,
-                    t: t_end,
-                    steps: i,
-                    evals: i,
-                    distance: last,
-                };
+                return MarchResult::stopped(Outcome::Miss, t_end, i, last);
             }
             omega = 1.0;
             step = d;
@@ -126,13 +96,7 @@ where
             continue;
         }
         if next == t {
-            return MarchResult {
-                outcome: Outcome::StepLimit,
-                t,
-                steps: i,
-                evals: i,
-                distance: last,
-            };
+            return MarchResult::stopped(Outcome::StepLimit, t, i, last);
         }
         prev_t = t;
         prev_d = d;
@@ -144,13 +108,7 @@ where
     } else {
         (t, last)
     };
-    MarchResult {
-        outcome: Outcome::StepLimit,
-        t,
-        steps: n,
-        evals: n,
-        distance,
-    }
+    MarchResult::stopped(Outcome::StepLimit, t, n, distance)
 }
 
 /// Over-relaxed sphere tracing of `sdf` along `ray` with relaxation `omega` (1.2 to 1.6 are
