@@ -6,6 +6,7 @@
 
 use glam::Vec3;
 use rayon::prelude::*;
+use sdf_core::packet::LANES;
 use sdf_core::shading::{heat_colour, PixelShader};
 use sdf_core::Counters;
 
@@ -78,15 +79,28 @@ pub fn render_shader<S: PixelShader>(frame: &mut Frame, shader: &S, heat_map: bo
         .enumerate()
         .map(|(y, row)| {
             let mut c = Counters::default();
-            for (x, px) in row.iter_mut().enumerate() {
-                let before = c.primary_steps;
-                let colour = shader.shade(x as u32, y as u32, w, h, &mut c);
-                let colour = if heat_map {
-                    heat_colour((c.primary_steps - before) as f32 / budget)
-                } else {
-                    colour
-                };
-                *px = pack(colour, &mut c);
+            let mut colours = [Vec3::ZERO; LANES];
+            let mut steps = [0u32; LANES];
+            for (span, px) in row.chunks_mut(LANES).enumerate() {
+                let n = px.len();
+                let x0 = (span * LANES) as u32;
+                shader.shade_span(
+                    x0,
+                    y as u32,
+                    w,
+                    h,
+                    &mut colours[..n],
+                    &mut steps[..n],
+                    &mut c,
+                );
+                for i in 0..n {
+                    let colour = if heat_map {
+                        heat_colour(steps[i] as f32 / budget)
+                    } else {
+                        colours[i]
+                    };
+                    px[i] = pack(colour, &mut c);
+                }
             }
             c
         })

@@ -11,6 +11,7 @@
 //! | [`scene`], [`lighting`] | ⑥ Beleuchtungsmodelle: the scene model, Lambert, Blinn-Phong, PBR |
 //! | [`shadows`] | ⑦ Licht & Schatten: hard and soft shadows |
 //! | [`render`] | the render plan: only the effects a scene asks for |
+//! | [`packet`] | eight rays per SIMD packet: the fast path, equal to the plain loop bit for bit |
 //! | [`relaxed`] | over-relaxed sphere tracing (Keinert et al. 2014) with its safe fallback |
 //! | [`post`] | fog, vignette (post effects) |
 //! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
@@ -35,6 +36,7 @@ pub mod march;
 pub mod noise;
 pub mod normals;
 pub mod operators;
+pub mod packet;
 pub mod post;
 pub mod primitives;
 pub mod primitives2d;

@@ -193,7 +193,6 @@ where
     D: FnMut(f32) -> f32,
     O: FnMut(f32, f32),
 {
-    let finite = |d: f32| d.clamp(-f32::MAX, f32::MAX);
     let mut t = 0.0_f32;
     let mut last = f32::MAX;
     for step in 1..=settings.max_steps {
@@ -203,30 +202,54 @@ where
         }
         observe(t, d);
         last = finite(d);
-        let threshold = settings.threshold(t);
-        if step == 1 && d <= -threshold {
-            return MarchResult::stopped(Outcome::Inside, t, step, last);
+        match settle(settings, step, t, d, last) {
+            Ok(next) => t = next,
+            Err(stopped) => return stopped,
         }
-        if d < threshold {
-            return MarchResult::stopped(Outcome::Hit, t, step, last);
-        }
-        let next = t + d * settings.step_factor;
-        if !(next <= settings.max_distance) {
-            let t = if next.is_finite() {
-                next
-            } else {
-                settings.max_distance
-            };
-            return MarchResult::stopped(Outcome::Miss, t, step, last);
-        }
-        if next == t {
-            // The step is below f32 resolution at this t: no further progress is possible.
-            return MarchResult::stopped(Outcome::StepLimit, t, step, last);
-        }
-        t = next;
     }
     let n = settings.max_steps;
     MarchResult::stopped(Outcome::StepLimit, t, n, last)
+}
+
+/// `d` clamped to the finite range (`±f32::MAX` stands for an infinite distance).
+#[inline]
+pub(crate) fn finite(d: f32) -> f32 {
+    d.clamp(-f32::MAX, f32::MAX)
+}
+
+/// One step of the loop after a (non-NaN) distance `d` at `t`, the `step`-th evaluation:
+/// `Ok(next t)` to go on, or `Err(result)` when the march stops here (inside, hit, miss, or
+/// no progress in f32). `last` is `d` made finite. The packet march ([`crate::packet`]) calls
+/// this too, so both loops decide the same way.
+#[inline]
+pub(crate) fn settle(
+    settings: &MarchSettings,
+    step: u32,
+    t: f32,
+    d: f32,
+    last: f32,
+) -> Result<f32, MarchResult> {
+    let threshold = settings.threshold(t);
+    if step == 1 && d <= -threshold {
+        return Err(MarchResult::stopped(Outcome::Inside, t, step, last));
+    }
+    if d < threshold {
+        return Err(MarchResult::stopped(Outcome::Hit, t, step, last));
+    }
+    let next = t + d * settings.step_factor;
+    if !(next <= settings.max_distance) {
+        let t = if next.is_finite() {
+            next
+        } else {
+            settings.max_distance
+        };
+        return Err(MarchResult::stopped(Outcome::Miss, t, step, last));
+    }
+    if next == t {
+        // The step is below f32 resolution at this t: no further progress is possible.
+        return Err(MarchResult::stopped(Outcome::StepLimit, t, step, last));
+    }
+    Ok(next)
 }
 
 /// Sphere-trace `sdf` along `ray` (the slide's `raymarch(ro, rd)`). With

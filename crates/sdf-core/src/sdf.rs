@@ -8,6 +8,8 @@
 
 use glam::Vec3;
 
+use crate::packet::{Vec3x8, F8, LANES};
+
 /// Index of a material in a scene's material table; `0` is the default material.
 pub type MaterialId = u16;
 
@@ -49,6 +51,21 @@ pub trait Sdf: Sync {
     #[inline]
     fn sample(&self, p: Vec3) -> Sample {
         Sample::new(self.distance(p), 0)
+    }
+
+    /// Whether [`Sdf::distance_x8`] is a real SIMD evaluation. Renderers march packets of
+    /// eight rays only then; otherwise they march ray by ray (a lane-by-lane fallback would
+    /// also evaluate the lanes that have already stopped).
+    const SIMD: bool = false;
+
+    /// The distance at eight points at once; lane `i` must equal `distance(p[i])` bit for
+    /// bit. The default evaluates the lanes one by one; scenes with [`Sdf::SIMD`] override it.
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        let lanes = p.to_lanes();
+        F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+            self.distance(lanes[i])
+        }))
     }
 }
 

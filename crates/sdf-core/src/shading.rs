@@ -9,8 +9,10 @@ use glam::Vec3;
 
 use crate::camera::Camera;
 use crate::counters::Counters;
-use crate::march::{march, MarchSettings, Outcome};
+use crate::march::{march, MarchResult, MarchSettings, Outcome};
 use crate::normals::{normal, NormalMethod, DEFAULT_NORMAL_STEP};
+use crate::packet::{march_x8, Vec3x8, LANES};
+use crate::ray::Ray;
 use crate::sdf::Sdf;
 
 /// The colour of one pixel of a 3D chapter.
@@ -21,6 +23,55 @@ pub trait PixelShader: Sync {
 
     /// The primary step budget, the top of the heat-map scale.
     fn max_steps(&self) -> u32;
+
+    /// Shade pixels `x0 .. x0 + out.len()` of row `y` (at most [`LANES`] of them) into
+    /// `out`, and each one's primary step count into `steps` (for the heat map). The default
+    /// calls [`PixelShader::shade`] pixel by pixel; a shader with a packet path overrides it
+    /// and must give the same colours and counts.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        counters: &mut Counters,
+    ) {
+        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+            let before = counters.primary_steps;
+            *o = self.shade(x0 + i as u32, y, width, height, counters);
+            *s = (counters.primary_steps - before) as u32;
+        }
+    }
+}
+
+/// Rays of the pixels `x0 ..` (up to [`LANES`]) of row `y`, as a packet, with the mask of
+/// the lanes that are inside the image.
+#[must_use]
+pub fn span_rays(
+    camera: &Camera,
+    x0: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    n: usize,
+) -> ([Ray; LANES], u32) {
+    let n = n.min(LANES);
+    let rays = std::array::from_fn(|i| {
+        camera.ray_for_pixel(x0 + i.min(n.max(1) - 1) as u32, y, width, height)
+    });
+    (rays, (1u32 << n) - 1)
+}
+
+/// The packet of `rays`: origins and directions lane by lane.
+#[must_use]
+pub fn packet_of(rays: &[Ray; LANES]) -> (Vec3x8, Vec3x8) {
+    (
+        Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin)),
+        Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir)),
+    )
 }
 
 /// How [`SimpleShader`] colours a hit.
@@ -94,9 +145,15 @@ pub struct SimpleShader<S> {
 impl<S: Sdf> SimpleShader<S> {
     /// Colour of a primary ray (counted in `counters`).
     #[inline]
-    pub fn shade_ray(&self, ray: &crate::ray::Ray, counters: &mut Counters) -> Vec3 {
+    pub fn shade_ray(&self, ray: &Ray, counters: &mut Counters) -> Vec3 {
         let r = march(&self.sdf, ray, &self.march);
-        counters.primary(&r);
+        self.shade_marched(ray, &r, counters)
+    }
+
+    /// Colour of a primary ray whose march ended with `r` (counted in `counters`).
+    #[inline]
+    fn shade_marched(&self, ray: &Ray, r: &MarchResult, counters: &mut Counters) -> Vec3 {
+        counters.primary(r);
         match r.outcome {
             Outcome::Hit => {
                 let p = ray.at(r.t);
@@ -140,5 +197,31 @@ impl<S: Sdf> PixelShader for SimpleShader<S> {
 
     fn max_steps(&self) -> u32 {
         self.march.max_steps
+    }
+
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        counters: &mut Counters,
+    ) {
+        let (rays, active) = span_rays(&self.camera, x0, y, width, height, out.len());
+        let packet = S::SIMD && !(self.march.relaxation > 1.0);
+        let results = packet.then(|| {
+            let (o, d) = packet_of(&rays);
+            march_x8(&self.sdf, o, d, active, &self.march).results
+        });
+        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+            let r = match &results {
+                Some(r) => r[i],
+                None => march(&self.sdf, &rays[i], &self.march),
+            };
+            *o = self.shade_marched(&rays[i], &r, counters);
+            *s = r.steps;
+        }
     }
 }

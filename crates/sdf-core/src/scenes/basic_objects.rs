@@ -7,6 +7,7 @@ use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::operators::op_union;
+use crate::packet::{sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::primitives::{sd_box, sd_capped_cylinder, sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
@@ -68,6 +69,17 @@ impl Sdf for BasicObjects {
         let cylinder = sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4);
         let cube = sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF);
         op_union(op_union(floor, sphere), op_union(cylinder, cube))
+    }
+
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        let floor = sd_plane_x8(p, 0.0);
+        let sphere = sd_sphere_x8(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS);
+        let cylinder = sd_capped_cylinder_x8(p - Self::CYLINDER_CENTRE, 0.45, 1.4);
+        let cube = sd_box_x8(p - Self::BOX_CENTRE, Self::BOX_HALF);
+        floor.fast_min(sphere).fast_min(cylinder.fast_min(cube))
     }
 
     #[inline]

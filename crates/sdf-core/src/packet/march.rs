@@ -1,0 +1,194 @@
+//! The sphere-tracing loop over eight rays at once.
+
+use wide::{CmpEq, CmpLe, CmpLt, CmpNe};
+
+use super::vec::{Vec3x8, F8, LANES};
+use crate::march::{finite, settle, MarchResult, MarchSettings, Outcome};
+use crate::sdf::Sdf;
+
+/// What [`march_x8`] found for each lane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MarchX8 {
+    /// Lane `i`'s result (lanes outside the `active` mask: a zero-step miss).
+    pub results: [MarchResult; LANES],
+    /// Evaluations of the scene's `distance_x8` (each serves up to eight rays).
+    pub packet_evals: u32,
+}
+
+/// All-ones bits in the lanes whose bit is set in `mask`.
+#[inline]
+fn lane_mask(mask: u32) -> F8 {
+    let on = f32::from_bits(u32::MAX);
+    F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+        if mask & (1 << i) != 0 {
+            on
+        } else {
+            0.0
+        }
+    }))
+}
+
+/// Sphere-trace eight rays `origin + t·dir` (lane `i` is ray `i`; only lanes whose bit is
+/// set in `active` are marched). Per lane this is [`crate::march::march_along`] with the same
+/// operations in the same order (the stopping rule is the same function), so each lane's
+/// result equals the scalar march of that ray bit for bit. Relaxed settings
+/// (`relaxation > 1`) are not handled here: callers march those ray by ray.
+#[must_use]
+pub fn march_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    origin: Vec3x8,
+    dir: Vec3x8,
+    active: u32,
+    settings: &MarchSettings,
+) -> MarchX8 {
+    let idle = MarchResult {
+        outcome: Outcome::Miss,
+        t: 0.0,
+        steps: 0,
+        evals: 0,
+        distance: f32::MAX,
+    };
+    let mut results = [idle; LANES];
+    let mut live = active & ((1 << LANES) - 1);
+    let eps = F8::splat(settings.epsilon);
+    let rel = F8::splat(settings.relative_epsilon);
+    let factor = F8::splat(settings.step_factor);
+    let max_distance = F8::splat(settings.max_distance);
+    let big = F8::splat(f32::MAX);
+    let mut t = F8::ZERO;
+    let mut last = big;
+    let mut packet_evals = 0;
+    for step in 1..=settings.max_steps {
+        if live == 0 {
+            break;
+        }
+        let p = origin + dir * t;
+        let d = sdf.distance_x8(p);
+        packet_evals += 1;
+        let threshold = eps.fast_max(rel * t);
+        let next = t + d * factor;
+        // Lanes that may stop at this step; `settle` decides exactly, lane by lane.
+        let mut stop = d.cmp_ne(d) | d.cmp_lt(threshold) | !next.cmp_le(max_distance);
+        stop |= next.cmp_eq(t);
+        if step == 1 {
+            stop |= d.cmp_le(-threshold);
+        }
+        let stopping = stop.move_mask() as u32 & live;
+        let finite_d = d.fast_max(-big).fast_min(big);
+        if stopping != 0 {
+            let (ta, da, la) = (t.to_array(), d.to_array(), last.to_array());
+            for (i, slot) in results.iter_mut().enumerate() {
+                if stopping & (1 << i) == 0 {
+                    continue;
+                }
+                let r = if da[i].is_nan() {
+                    Err(MarchResult::stopped(Outcome::Invalid, ta[i], step, la[i]))
+                } else {
+                    settle(settings, step, ta[i], da[i], finite(da[i]))
+                };
+                if let Err(r) = r {
+                    *slot = r;
+                    live &= !(1 << i);
+                }
+            }
+        }
+        last = finite_d;
+        t = lane_mask(live).blend(next, t);
+    }
+    if live != 0 {
+        let (ta, la) = (t.to_array(), last.to_array());
+        for (i, slot) in results.iter_mut().enumerate() {
+            if live & (1 << i) != 0 {
+                *slot = MarchResult::stopped(Outcome::StepLimit, ta[i], settings.max_steps, la[i]);
+            }
+        }
+    }
+    MarchX8 {
+        results,
+        packet_evals,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::march::march;
+    use crate::primitives::{sd_box, sd_plane, sd_sphere};
+    use crate::ray::Ray;
+    use glam::Vec3;
+    use proptest::prelude::*;
+
+    /// A scene with a real SIMD evaluation, for the equality tests.
+    struct Scene;
+    impl Sdf for Scene {
+        fn distance(&self, p: Vec3) -> f32 {
+            let s = sd_sphere(p - Vec3::new(0.0, 1.0, 3.0), 1.0);
+            let b = sd_box(p - Vec3::new(2.0, 0.5, 2.0), Vec3::splat(0.5));
+            sd_plane(p, 0.0).min(s.min(b))
+        }
+        const SIMD: bool = true;
+        fn distance_x8(&self, p: Vec3x8) -> F8 {
+            let s = super::super::sd_sphere_x8(p - Vec3::new(0.0, 1.0, 3.0), 1.0);
+            let b = super::super::sd_box_x8(p - Vec3::new(2.0, 0.5, 2.0), Vec3::splat(0.5));
+            super::super::sd_plane_x8(p, 0.0).fast_min(s.fast_min(b))
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn every_lane_equals_the_scalar_march(
+            dirs in prop::array::uniform8((-1.0f32..1.0, -1.0f32..0.3, 0.2f32..1.0)),
+            ox in -1.0f32..1.0,
+            steps in 1u32..200,
+            active in 0u32..256,
+            rel in prop::sample::select(vec![0.0f32, 1e-3]),
+        ) {
+            let origin = Vec3::new(ox, 1.5, -2.0);
+            let rays: [Ray; 8] = std::array::from_fn(|i| {
+                let (x, y, z) = dirs[i];
+                Ray::new(origin, Vec3::new(x, y, z)).unwrap()
+            });
+            let settings = MarchSettings {
+                max_steps: steps,
+                relative_epsilon: rel,
+                max_distance: 40.0,
+                ..MarchSettings::default()
+            };
+            let packet = march_x8(
+                &Scene,
+                Vec3x8::splat(origin),
+                Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir)),
+                active,
+                &settings,
+            );
+            for (i, ray) in rays.iter().enumerate() {
+                if active & (1 << i) == 0 {
+                    prop_assert_eq!(packet.results[i].steps, 0);
+                    continue;
+                }
+                let want = march(&Scene, ray, &settings);
+                let got = packet.results[i];
+                prop_assert_eq!(got.outcome, want.outcome, "lane {}", i);
+                prop_assert_eq!(got.t.to_bits(), want.t.to_bits(), "lane {}", i);
+                prop_assert_eq!(got.steps, want.steps, "lane {}", i);
+                prop_assert_eq!(got.distance.to_bits(), want.distance.to_bits(), "lane {}", i);
+            }
+        }
+    }
+
+    #[test]
+    fn nan_and_inside_lanes_report_like_the_scalar_loop() {
+        let nan_below = |p: Vec3| if p.y < 0.5 { f32::NAN } else { p.y - 0.25 };
+        let settings = MarchSettings::default();
+        let dir = Vec3x8::splat(Vec3::new(0.0, -1.0, 0.0));
+        let origin = Vec3x8::from_lanes(&std::array::from_fn(|i| {
+            Vec3::new(i as f32, if i % 2 == 0 { 2.0 } else { 0.1 }, 0.0)
+        }));
+        let packet = march_x8(&nan_below, origin, dir, 0xff, &settings);
+        for (i, o) in origin.to_lanes().iter().enumerate() {
+            let want = march(&nan_below, &Ray::new(*o, Vec3::NEG_Y).unwrap(), &settings);
+            assert_eq!(packet.results[i], want, "lane {i}");
+        }
+        assert!(packet.results.iter().any(|r| r.outcome == Outcome::Invalid));
+    }
+}

@@ -1,0 +1,158 @@
+//! Eight 3D vectors in structure-of-arrays form.
+
+use std::ops::{Add, Mul, Neg, Sub};
+
+use glam::Vec3;
+
+/// Eight `f32` lanes.
+pub type F8 = wide::f32x8;
+
+/// Number of lanes in a packet.
+pub const LANES: usize = 8;
+
+/// Eight 3D vectors, one per lane: `x`, `y` and `z` each hold eight components.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vec3x8 {
+    /// The x components.
+    pub x: F8,
+    /// The y components.
+    pub y: F8,
+    /// The z components.
+    pub z: F8,
+}
+
+impl Vec3x8 {
+    /// The same vector in every lane.
+    #[inline]
+    #[must_use]
+    pub fn splat(v: Vec3) -> Vec3x8 {
+        Vec3x8 {
+            x: F8::splat(v.x),
+            y: F8::splat(v.y),
+            z: F8::splat(v.z),
+        }
+    }
+
+    /// Lane `i` holds `v[i]`.
+    #[inline]
+    #[must_use]
+    pub fn from_lanes(v: &[Vec3; LANES]) -> Vec3x8 {
+        Vec3x8 {
+            x: F8::from(std::array::from_fn::<f32, LANES, _>(|i| v[i].x)),
+            y: F8::from(std::array::from_fn::<f32, LANES, _>(|i| v[i].y)),
+            z: F8::from(std::array::from_fn::<f32, LANES, _>(|i| v[i].z)),
+        }
+    }
+
+    /// The eight vectors, lane by lane.
+    #[inline]
+    #[must_use]
+    pub fn to_lanes(self) -> [Vec3; LANES] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        std::array::from_fn(|i| Vec3::new(x[i], y[i], z[i]))
+    }
+
+    /// Lane-wise dot product, summed in glam's order `x·x + y·y + z·z`.
+    #[inline]
+    #[must_use]
+    pub fn dot(self, o: Vec3x8) -> F8 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// Lane-wise length (`sqrt(dot(self, self))`, as glam computes it).
+    #[inline]
+    #[must_use]
+    pub fn length(self) -> F8 {
+        self.dot(self).sqrt()
+    }
+
+    /// Lane-wise absolute value of each component.
+    #[inline]
+    #[must_use]
+    pub fn abs(self) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x.abs(),
+            y: self.y.abs(),
+            z: self.z.abs(),
+        }
+    }
+
+    /// Component-wise maximum with a scalar in every lane.
+    #[inline]
+    #[must_use]
+    pub fn max_scalar(self, s: f32) -> Vec3x8 {
+        let s = F8::splat(s);
+        Vec3x8 {
+            x: self.x.fast_max(s),
+            y: self.y.fast_max(s),
+            z: self.z.fast_max(s),
+        }
+    }
+
+    /// The largest component of each lane (glam's `max_element` order: `max(max(x, y), z)`).
+    #[inline]
+    #[must_use]
+    pub fn max_element(self) -> F8 {
+        self.x.fast_max(self.y).fast_max(self.z)
+    }
+}
+
+impl Add for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline]
+    fn add(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+}
+
+impl Sub for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline]
+    fn sub(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+}
+
+impl Sub<Vec3> for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline]
+    fn sub(self, o: Vec3) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x - F8::splat(o.x),
+            y: self.y - F8::splat(o.y),
+            z: self.z - F8::splat(o.z),
+        }
+    }
+}
+
+impl Mul<F8> for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline]
+    fn mul(self, s: F8) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+}
+
+impl Neg for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline]
+    fn neg(self) -> Vec3x8 {
+        Vec3x8 {
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+        }
+    }
+}
