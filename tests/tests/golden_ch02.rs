@@ -39,6 +39,48 @@ fn basic_objects_heat_map() {
     );
 }
 
+/// The textbook loop (`--plain-march`, 128 steps): its horizon runs out of steps and shows
+/// sky, and its heat map is red there.
+#[test]
+fn basic_objects_plain_march() {
+    assert_golden(
+        &render(&["--time", "0", "--plain-march"]),
+        "ch02-3d-plain",
+        &Tolerance::STRICT_RENDER,
+    );
+    assert_golden(
+        &render(&["--heat", "--plain-march"]),
+        "ch02-3d-plain-heat",
+        &Tolerance::STRICT_RENDER,
+    );
+}
+
+/// Marching less (analytic floor, bounding box) draws what the plain loop draws once it has
+/// steps enough to converge everywhere: the fast path and the definition cannot drift apart.
+#[test]
+fn march_less_equals_the_converged_plain_loop() {
+    for shading in ["light", "normals"] {
+        let fast = frame_image(&render(&["--shading", shading]));
+        let plain = frame_image(&render(&[
+            "--shading",
+            shading,
+            "--plain-march",
+            "--max-steps",
+            "4096",
+        ]));
+        let cmp = compare(&fast, &plain, &Tolerance::STRICT_RENDER);
+        assert!(
+            cmp.within(&Tolerance::STRICT_RENDER),
+            "{shading}: march-less vs plain loop with 4096 steps: {cmp:?}"
+        );
+    }
+    // And it is not the 128-step textbook image, which gives up at the horizon.
+    let fast = frame_image(&render(&[]));
+    let textbook = frame_image(&render(&["--plain-march"]));
+    let cmp = compare(&fast, &textbook, &Tolerance::STRICT_RENDER);
+    assert!(!cmp.within(&Tolerance::STRICT_RENDER), "{cmp:?}");
+}
+
 /// The tolerance is not so loose that a visible change passes: the light moved by half a
 /// second of animation, or the camera nudged, must fail it.
 #[test]

@@ -88,6 +88,7 @@ fn the_pixel_footprint_epsilon_saves_evaluations_on_a_wide_scene() {
             mode: SimpleMode::Light,
             light_dir: Vec3::new(-0.4, 0.8, -0.4).normalize(),
             palette: BasicObjects::PALETTE.to_vec(),
+            march_less: false,
         };
         let mut frame = Frame::new(320, 180);
         let c = render_shader(&mut frame, &shader, false);

@@ -65,6 +65,10 @@ pub struct Args {
     /// Step budget of the march.
     #[arg(long, default_value_t = MarchSettings::default().max_steps)]
     pub max_steps: u32,
+    /// March every ray through the whole scene, the textbook way (key A toggles). By default
+    /// the floor is intersected analytically and only the box around the objects is marched.
+    #[arg(long)]
+    pub plain_march: bool,
 }
 
 /// The chapter: the basic-objects scene, an orbit camera and chapter 2's simple shading.
@@ -99,6 +103,7 @@ impl BasicObjectsChapter {
             },
             light_dir: light_dir(0.0),
             palette: BasicObjects::PALETTE.to_vec(),
+            march_less: !args.plain_march,
         };
         Ok(BasicObjectsChapter { shader, orbit })
     }
@@ -120,6 +125,7 @@ impl Chapter for BasicObjectsChapter {
         vec![
             "N: normals / light",
             "1, 2, 3: forward / central / tetrahedron normals",
+            "A: march less (analytic floor + bounding box) / the plain loop",
         ]
     }
 
@@ -144,6 +150,7 @@ impl Chapter for BasicObjectsChapter {
             Key::Key1 => s.normals = NormalMethod::Forward,
             Key::Key2 => s.normals = NormalMethod::Central,
             Key::Key3 => s.normals = NormalMethod::Tetrahedron,
+            Key::A => s.march_less = !s.march_less,
             _ => return None,
         }
         Some(self.status())
@@ -158,6 +165,15 @@ impl Chapter for BasicObjectsChapter {
     }
 
     fn status(&self) -> String {
-        format!("{:?} | {:?} normals", self.shader.mode, self.shader.normals).to_lowercase()
+        let march = if self.shader.march_less {
+            "march less"
+        } else {
+            "plain march"
+        };
+        format!(
+            "{:?} | {:?} normals | {march}",
+            self.shader.mode, self.shader.normals
+        )
+        .to_lowercase()
     }
 }

@@ -12,6 +12,7 @@
 //! | [`shadows`] | ⑦ Licht & Schatten: hard and soft shadows |
 //! | [`render`] | the render plan: only the effects a scene asks for |
 //! | [`packet`] | eight rays per SIMD packet: the fast path, equal to the plain loop bit for bit |
+//! | [`accel`] | marching less: an analytic floor and a bounding box |
 //! | [`relaxed`] | over-relaxed sphere tracing (Keinert et al. 2014) with its safe fallback |
 //! | [`post`] | fog, vignette (post effects) |
 //! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
@@ -28,6 +29,7 @@
 // so a NaN setting or distance takes the safe branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod accel;
 pub mod analytic;
 pub mod camera;
 pub mod counters;

@@ -8,6 +8,7 @@
 
 use glam::Vec3;
 
+use crate::accel::Layout;
 use crate::packet::{Vec3x8, F8, LANES};
 
 /// Index of a material in a scene's material table; `0` is the default material.
@@ -51,6 +52,13 @@ pub trait Sdf: Sync {
     #[inline]
     fn sample(&self, p: Vec3) -> Sample {
         Sample::new(self.distance(p), 0)
+    }
+
+    /// How the scene can be marched less (an analytic floor and a box around the rest; see
+    /// [`crate::accel`]), or `None` (the default): march every ray through the whole scene.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        None
     }
 
     /// Whether [`Sdf::distance_x8`] is a real SIMD evaluation. Renderers march packets of

@@ -7,6 +7,7 @@
 
 use glam::Vec3;
 
+use crate::accel::march_layout_x8;
 use crate::camera::Camera;
 use crate::counters::Counters;
 use crate::march::{march, MarchResult, MarchSettings, Outcome};
@@ -98,12 +99,7 @@ pub fn sky(dir: Vec3) -> Vec3 {
 #[inline]
 #[must_use]
 pub fn gamma_encode(c: Vec3) -> Vec3 {
-    let c = c.clamp(Vec3::ZERO, Vec3::ONE);
-    Vec3::new(
-        c.x.powf(1.0 / 2.2),
-        c.y.powf(1.0 / 2.2),
-        c.z.powf(1.0 / 2.2),
-    )
+    crate::lighting::gamma(c, 2.2)
 }
 
 /// Heat-map colour for `f` in `[0, 1]` (0 = few steps, dark blue; 1 = the step budget, red
@@ -140,6 +136,9 @@ pub struct SimpleShader<S> {
     pub light_dir: Vec3,
     /// Linear base colour per material id (ids past the end use the last entry).
     pub palette: Vec<Vec3>,
+    /// March less where the scene allows it ([`Sdf::layout`]: the floor analytically, a
+    /// bounding box around the rest; see [`crate::accel`]).
+    pub march_less: bool,
 }
 
 impl<S: Sdf> SimpleShader<S> {
@@ -211,9 +210,14 @@ impl<S: Sdf> PixelShader for SimpleShader<S> {
     ) {
         let (rays, active) = span_rays(&self.camera, x0, y, width, height, out.len());
         let packet = S::SIMD && !(self.march.relaxation > 1.0);
-        let results = packet.then(|| {
-            let (o, d) = packet_of(&rays);
-            march_x8(&self.sdf, o, d, active, &self.march).results
+        let results = packet.then(|| match self.sdf.layout() {
+            Some(layout) if self.march_less => {
+                march_layout_x8(&self.sdf, &layout, &rays, active, &self.march)
+            }
+            _ => {
+                let (o, d) = packet_of(&rays);
+                march_x8(&self.sdf, o, d, active, &self.march).results
+            }
         });
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let r = match &results {

@@ -41,6 +41,23 @@ pub fn march_x8<S: Sdf + ?Sized>(
     active: u32,
     settings: &MarchSettings,
 ) -> MarchX8 {
+    let end = F8::splat(settings.max_distance);
+    march_x8_between(sdf, origin, dir, F8::ZERO, end, active, settings)
+}
+
+/// [`march_x8`] over the part `start ..= end` of each ray (per lane): the march starts at
+/// `start` and a step past `end` is a miss. With `start = 0` and `end = max_distance` this is
+/// [`march_x8`]. The first step's "inside" test happens at `start`.
+#[must_use]
+pub fn march_x8_between<S: Sdf + ?Sized>(
+    sdf: &S,
+    origin: Vec3x8,
+    dir: Vec3x8,
+    start: F8,
+    end: F8,
+    active: u32,
+    settings: &MarchSettings,
+) -> MarchX8 {
     let idle = MarchResult {
         outcome: Outcome::Miss,
         t: 0.0,
@@ -53,9 +70,10 @@ pub fn march_x8<S: Sdf + ?Sized>(
     let eps = F8::splat(settings.epsilon);
     let rel = F8::splat(settings.relative_epsilon);
     let factor = F8::splat(settings.step_factor);
-    let max_distance = F8::splat(settings.max_distance);
+    let max_distance = end;
+    let ends = end.to_array();
     let big = F8::splat(f32::MAX);
-    let mut t = F8::ZERO;
+    let mut t = start;
     let mut last = big;
     let mut packet_evals = 0;
     for step in 1..=settings.max_steps {
@@ -84,7 +102,11 @@ pub fn march_x8<S: Sdf + ?Sized>(
                 let r = if da[i].is_nan() {
                     Err(MarchResult::stopped(Outcome::Invalid, ta[i], step, la[i]))
                 } else {
-                    settle(settings, step, ta[i], da[i], finite(da[i]))
+                    let lane = MarchSettings {
+                        max_distance: ends[i],
+                        ..*settings
+                    };
+                    settle(&lane, step, ta[i], da[i], finite(da[i]))
                 };
                 if let Err(r) = r {
                     *slot = r;

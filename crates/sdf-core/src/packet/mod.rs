@@ -14,7 +14,7 @@ mod march;
 mod primitives;
 mod vec;
 
-pub use march::{march_x8, MarchX8};
+pub use march::{march_x8, march_x8_between, MarchX8};
 pub use primitives::{
     sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8,
 };

@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -69,6 +70,20 @@ impl Sdf for BasicObjects {
         let cylinder = sd_capped_cylinder(p - Self::CYLINDER_CENTRE, 0.45, 1.4);
         let cube = sd_box(p - Self::BOX_CENTRE, Self::BOX_HALF);
         op_union(op_union(floor, sphere), op_union(cylinder, cube))
+    }
+
+    /// The floor `y = 0` and a box around the sphere, cylinder and cube (grown by 0.01).
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let c = |centre: Vec3, half: Vec3| Aabb::new(centre - half, centre + half);
+        let bounds = c(Self::SPHERE_CENTRE, Vec3::splat(Self::SPHERE_RADIUS))
+            .union(c(Self::CYLINDER_CENTRE, Vec3::new(0.45, 1.4, 0.45)))
+            .union(c(Self::BOX_CENTRE, Self::BOX_HALF))
+            .grown(0.01);
+        Some(Layout {
+            floor: Some(0.0),
+            bounds,
+        })
     }
 
     const SIMD: bool = true;
@@ -142,6 +157,50 @@ impl BasicObjects {
                 vignette: Some(0.15),
                 ..Effects::default()
             },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accel::{layout_violation, Aabb};
+    use crate::packet::Vec3x8;
+
+    #[test]
+    fn layout_is_a_bound() {
+        let layout = BasicObjects.layout().unwrap();
+        let region = Aabb::new(Vec3::new(-8.0, -1.0, -8.0), Vec3::new(8.0, 6.0, 8.0));
+        assert_eq!(
+            layout_violation(&BasicObjects, &layout, region, 200_000),
+            None
+        );
+        // The check is real: a box that misses the cube is caught.
+        let small = Layout {
+            bounds: Aabb::new(layout.bounds.min, Vec3::new(1.0, 3.0, 2.0)),
+            ..layout
+        };
+        assert!(layout_violation(&BasicObjects, &small, region, 200_000).is_some());
+    }
+
+    #[test]
+    fn packet_distance_equals_scalar() {
+        let mut seed = 1u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32 * 8.0 - 4.0
+        };
+        for _ in 0..2000 {
+            let p: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd() * 0.5 + 1.0, rnd()));
+            let got = BasicObjects.distance_x8(Vec3x8::from_lanes(&p)).to_array();
+            for i in 0..8 {
+                assert_eq!(
+                    got[i].to_bits(),
+                    BasicObjects.distance(p[i]).to_bits(),
+                    "{}",
+                    p[i]
+                );
+            }
         }
     }
 }

@@ -1,0 +1,291 @@
+//! Marching less: an analytic floor and a bounding box around everything else.
+//!
+//! Grazing rays over a floor plane are what a sphere tracer spends its steps on: near the
+//! horizon the plane's distance shrinks by only `1 - rd.y` per step, so a 128-step loop gives
+//! up there (the horizon's `step_limit` pixels). When a scene is *a floor plane plus objects
+//! inside a box* ([`Layout`]), a ray needs no march at all outside the box: the floor is hit
+//! where `ro.y + t·rd.y = floor`, and inside the box the ordinary march runs over the part of
+//! the ray within it ([`crate::packet::march_x8_between`]).
+//!
+//! The plain march of the whole scene stays the definition: the layout must be a true bound
+//! (every non-floor surface inside the box, the floor below it; the tests of each scene check
+//! this by sampling), and the rendered image is tested against the plain loop with a budget
+//! large enough to converge everywhere. The result differs from the textbook loop only where
+//! that loop gives up (horizon pixels it shows as sky) and by the epsilon at which a march
+//! stops short of a surface.
+
+use glam::Vec3;
+
+use crate::march::{march, MarchResult, MarchSettings, Outcome};
+use crate::packet::{march_x8_between, Vec3x8, F8, LANES};
+use crate::ray::Ray;
+use crate::sdf::Sdf;
+
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Smallest corner.
+    pub min: Vec3,
+    /// Largest corner.
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// The box from `min` to `max`.
+    #[must_use]
+    pub const fn new(min: Vec3, max: Vec3) -> Aabb {
+        Aabb { min, max }
+    }
+
+    /// The box grown by `margin` on every side.
+    #[must_use]
+    pub fn grown(self, margin: f32) -> Aabb {
+        Aabb::new(
+            self.min - Vec3::splat(margin),
+            self.max + Vec3::splat(margin),
+        )
+    }
+
+    /// The smallest box holding both.
+    #[must_use]
+    pub fn union(self, o: Aabb) -> Aabb {
+        Aabb::new(self.min.min(o.min), self.max.max(o.max))
+    }
+
+    /// Whether `p` is inside (or on) the box.
+    #[must_use]
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
+    /// The part `t0 ..= t1` (with `t0 >= 0`) of the ray `ro + t·rd` inside the box, or `None`
+    /// when the ray misses it. The slab test; a direction component of 0 is handled (the ray
+    /// is then inside that slab for all `t` or for none).
+    #[must_use]
+    pub fn ray_interval(&self, ro: Vec3, rd: Vec3) -> Option<(f32, f32)> {
+        let mut t0 = 0.0_f32;
+        let mut t1 = f32::INFINITY;
+        for a in 0..3 {
+            let (o, d, lo, hi) = (ro[a], rd[a], self.min[a], self.max[a]);
+            if d == 0.0 {
+                if o < lo || o > hi {
+                    return None;
+                }
+                continue;
+            }
+            let (mut near, mut far) = ((lo - o) / d, (hi - o) / d);
+            if near > far {
+                std::mem::swap(&mut near, &mut far);
+            }
+            t0 = t0.max(near);
+            t1 = t1.min(far);
+            if !(t0 <= t1) {
+                return None;
+            }
+        }
+        Some((t0, t1))
+    }
+}
+
+/// How a scene can be marched less: an optional floor plane `y = floor` (solid below) and a
+/// box that holds every other surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    /// Height of the floor plane, if the scene has one (the plane `y = floor` is part of the
+    /// scene's SDF as `p.y - floor`).
+    pub floor: Option<f32>,
+    /// Every surface except the floor lies inside this box.
+    pub bounds: Aabb,
+}
+
+/// Where the ray first meets the floor (`t >= 0`), `+inf` when it does not; `None` when the
+/// origin is below the floor (the plain march then reports "inside").
+#[inline]
+fn floor_t(floor: Option<f32>, ray: &Ray) -> Option<f32> {
+    let Some(h) = floor else {
+        return Some(f32::INFINITY);
+    };
+    let above = ray.origin.y - h;
+    if !(above >= 0.0) {
+        return None;
+    }
+    Some(if ray.dir.y < 0.0 {
+        above / -ray.dir.y
+    } else {
+        f32::INFINITY
+    })
+}
+
+/// A result found without marching: the floor at `t`, or nothing before `max_distance`.
+#[inline]
+fn analytic(t_floor: f32, steps: u32, settings: &MarchSettings) -> MarchResult {
+    if t_floor <= settings.max_distance {
+        MarchResult {
+            outcome: Outcome::Hit,
+            t: t_floor,
+            steps,
+            evals: steps,
+            distance: 0.0,
+        }
+    } else {
+        MarchResult {
+            outcome: Outcome::Miss,
+            t: settings.max_distance,
+            steps,
+            evals: steps,
+            distance: f32::MAX,
+        }
+    }
+}
+
+/// March eight rays through `layout`: the floor analytically, the box by sphere tracing
+/// (the scene's `distance_x8`). Only lanes in `active` are marched. Relaxed settings are
+/// marched ray by ray with [`march`] (the relaxed loop has no packet form).
+#[must_use]
+pub fn march_layout_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    rays: &[Ray; LANES],
+    active: u32,
+    settings: &MarchSettings,
+) -> [MarchResult; LANES] {
+    let idle = analytic(f32::INFINITY, 0, settings);
+    let mut out = [idle; LANES];
+    let mut starts = [0.0_f32; LANES];
+    let mut ends = [0.0_f32; LANES];
+    let mut floors = [f32::INFINITY; LANES];
+    let mut marched = 0u32;
+    for (i, ray) in rays.iter().enumerate() {
+        if active & (1 << i) == 0 {
+            continue;
+        }
+        let Some(t_floor) = floor_t(layout.floor, ray) else {
+            out[i] = march(sdf, ray, settings);
+            continue;
+        };
+        floors[i] = t_floor;
+        let limit = t_floor.min(settings.max_distance);
+        match layout.bounds.ray_interval(ray.origin, ray.dir) {
+            Some((t0, t1)) if t0 < limit => {
+                starts[i] = t0;
+                ends[i] = t1.min(limit);
+                marched |= 1 << i;
+            }
+            _ => out[i] = analytic(t_floor, 0, settings),
+        }
+    }
+    if marched != 0 {
+        let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
+        let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
+        let inside = march_x8_between(
+            sdf,
+            o,
+            d,
+            F8::from(starts),
+            F8::from(ends),
+            marched,
+            settings,
+        );
+        for (i, r) in inside.results.iter().enumerate() {
+            if marched & (1 << i) == 0 {
+                continue;
+            }
+            out[i] = match r.outcome {
+                // Left the box (or reached the floor's t) without a hit: the floor, or nothing.
+                Outcome::Miss => analytic(floors[i], r.steps, settings),
+                _ => *r,
+            };
+        }
+    }
+    out
+}
+
+/// [`march_layout_x8`] for one ray (one lane of a packet: the same latency as a scalar march).
+#[must_use]
+pub fn march_layout<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    ray: &Ray,
+    settings: &MarchSettings,
+) -> MarchResult {
+    let rays = [*ray; LANES];
+    march_layout_x8(sdf, layout, &rays, 1, settings)[0]
+}
+
+/// Look for a point that breaks `layout` as a bound of `sdf`: sample `n` points of the box
+/// `region` (outside the layout's box and above its floor) and return the first where the
+/// scene's distance is smaller than both the floor's and the box's, i.e. where some surface
+/// would lie outside the box. `None` when every sample is consistent. For the scenes' tests.
+#[must_use]
+pub fn layout_violation<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    region: Aabb,
+    n: u32,
+) -> Option<(Vec3, f32, f32)> {
+    let mut seed = 0x9e37_79b9_u32;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32
+    };
+    let b = layout.bounds;
+    for _ in 0..n {
+        let p = region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd());
+        if b.contains(p) {
+            continue;
+        }
+        let to_box = (b.min - p).max(p - b.max).max(Vec3::ZERO).length();
+        let to_floor = layout.floor.map_or(f32::INFINITY, |h| p.y - h);
+        if to_floor < 0.0 {
+            continue;
+        }
+        let d = sdf.distance(p);
+        let allowed = to_box.min(to_floor);
+        if d < allowed - 1e-5 {
+            return Some((p, d, allowed));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slab_test_matches_sampling() {
+        let b = Aabb::new(Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 1.0, 2.0));
+        let cases = [
+            (Vec3::new(0.0, 0.5, -5.0), Vec3::Z, Some((3.0, 7.0))),
+            (Vec3::new(0.0, 0.5, 0.0), Vec3::X, Some((0.0, 1.0))),
+            (Vec3::new(0.0, 2.0, -5.0), Vec3::Z, None),
+            (Vec3::new(5.0, 0.5, 0.0), Vec3::X, None),
+        ];
+        for (o, d, want) in cases {
+            assert_eq!(b.ray_interval(o, d), want, "{o} {d}");
+        }
+        // Random rays: a point is inside the box exactly when t is in the interval.
+        let mut seed = 7u32;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let o = Vec3::new(rnd() * 3.0, rnd() * 3.0, rnd() * 3.0);
+            let d = Vec3::new(rnd(), rnd(), rnd()).normalize_or(Vec3::X);
+            let iv = b.ray_interval(o, d);
+            for k in 0..60 {
+                let t = k as f32 * 0.1 + 0.05;
+                let inside = b.grown(-1e-4).contains(o + t * d);
+                if inside {
+                    let (t0, t1) = iv.expect("a ray through the box has an interval");
+                    assert!(t >= t0 - 1e-4 && t <= t1 + 1e-4, "{o} {d} t={t} {iv:?}");
+                }
+            }
+        }
+    }
+}
