@@ -15,11 +15,13 @@
 //! stops short of a surface.
 
 use glam::Vec3;
+use wide::{CmpEq, CmpGe, CmpLe, CmpLt};
 
-use crate::march::{march, MarchResult, MarchSettings, Outcome};
+use crate::march::{march, march_along, MarchResult, MarchSettings, Outcome};
 use crate::packet::{march_x8_between, Vec3x8, F8, LANES};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
+use crate::shadows::{shadow_ray, ShadowRay};
 
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,6 +89,29 @@ impl Aabb {
     }
 }
 
+impl Aabb {
+    /// [`Aabb::ray_interval`] for eight rays: `(t0, t1, hit mask)`. A direction component of
+    /// exactly 0 is replaced by `1e-30`, which gives the same answer except for a ray that
+    /// lies exactly in a face's plane.
+    #[inline]
+    #[must_use]
+    pub fn ray_interval_x8(&self, o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
+        let tiny = F8::splat(1e-30);
+        let axis = |o: F8, d: F8, lo: f32, hi: f32| {
+            let d = d.cmp_eq(F8::ZERO).blend(tiny, d);
+            let a = (F8::splat(lo) - o) / d;
+            let b = (F8::splat(hi) - o) / d;
+            (a.fast_min(b), a.fast_max(b))
+        };
+        let (nx, fx) = axis(o.x, d.x, self.min.x, self.max.x);
+        let (ny, fy) = axis(o.y, d.y, self.min.y, self.max.y);
+        let (nz, fz) = axis(o.z, d.z, self.min.z, self.max.z);
+        let t0 = nx.fast_max(ny).fast_max(nz).fast_max(F8::ZERO);
+        let t1 = fx.fast_min(fy).fast_min(fz);
+        (t0, t1, t0.cmp_le(t1).move_mask() as u32)
+    }
+}
+
 /// How a scene can be marched less: an optional floor plane `y = floor` (solid below) and a
 /// box that holds every other surface.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,24 +121,6 @@ pub struct Layout {
     pub floor: Option<f32>,
     /// Every surface except the floor lies inside this box.
     pub bounds: Aabb,
-}
-
-/// Where the ray first meets the floor (`t >= 0`), `+inf` when it does not; `None` when the
-/// origin is below the floor (the plain march then reports "inside").
-#[inline]
-fn floor_t(floor: Option<f32>, ray: &Ray) -> Option<f32> {
-    let Some(h) = floor else {
-        return Some(f32::INFINITY);
-    };
-    let above = ray.origin.y - h;
-    if !(above >= 0.0) {
-        return None;
-    }
-    Some(if ray.dir.y < 0.0 {
-        above / -ray.dir.y
-    } else {
-        f32::INFINITY
-    })
 }
 
 /// A result found without marching: the floor at `t`, or nothing before `max_distance`.
@@ -149,50 +156,66 @@ pub fn march_layout_x8<S: Sdf + ?Sized>(
     active: u32,
     settings: &MarchSettings,
 ) -> [MarchResult; LANES] {
+    let reach = [settings.max_distance; LANES];
+    march_layout_until_x8(sdf, layout, rays, active, settings, &reach)
+}
+
+/// [`march_layout_x8`] with a maximum distance per lane (`reach[i]` replaces
+/// `settings.max_distance` for ray `i`), as shadow rays toward point lights need.
+#[must_use]
+pub fn march_layout_until_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    rays: &[Ray; LANES],
+    active: u32,
+    settings: &MarchSettings,
+    reach: &[f32; LANES],
+) -> [MarchResult; LANES] {
+    let lane_settings = |i: usize| MarchSettings {
+        max_distance: reach[i],
+        ..*settings
+    };
     let idle = analytic(f32::INFINITY, 0, settings);
     let mut out = [idle; LANES];
-    let mut starts = [0.0_f32; LANES];
-    let mut ends = [0.0_f32; LANES];
-    let mut floors = [f32::INFINITY; LANES];
-    let mut marched = 0u32;
+    let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
+    let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
+    let inf = F8::splat(f32::INFINITY);
+    // Where each ray meets the floor; rays that start below it march the plain way.
+    let (t_floor, below) = match layout.floor {
+        Some(h) => {
+            let above = o.y - F8::splat(h);
+            let down = d.y.cmp_lt(F8::ZERO);
+            let below = !above.cmp_ge(F8::ZERO);
+            (down.blend(above / -d.y, inf), below.move_mask() as u32)
+        }
+        None => (inf, 0),
+    };
+    let limit = t_floor.fast_min(F8::from(*reach));
+    let (t0, t1, through) = layout.bounds.ray_interval_x8(o, d);
+    let enters = through & t0.cmp_lt(limit).move_mask() as u32;
+    let active = active & ((1 << LANES) - 1);
+    let marched = active & enters & !below;
+    let floors = t_floor.to_array();
     for (i, ray) in rays.iter().enumerate() {
-        if active & (1 << i) == 0 {
+        if active & (1 << i) == 0 || marched & (1 << i) != 0 {
             continue;
         }
-        let Some(t_floor) = floor_t(layout.floor, ray) else {
-            out[i] = march(sdf, ray, settings);
-            continue;
+        out[i] = if below & (1 << i) != 0 {
+            march(sdf, ray, &lane_settings(i))
+        } else {
+            analytic(floors[i], 0, &lane_settings(i))
         };
-        floors[i] = t_floor;
-        let limit = t_floor.min(settings.max_distance);
-        match layout.bounds.ray_interval(ray.origin, ray.dir) {
-            Some((t0, t1)) if t0 < limit => {
-                starts[i] = t0;
-                ends[i] = t1.min(limit);
-                marched |= 1 << i;
-            }
-            _ => out[i] = analytic(t_floor, 0, settings),
-        }
     }
+    let (starts, ends) = (t0, t1.fast_min(limit));
     if marched != 0 {
-        let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
-        let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
-        let inside = march_x8_between(
-            sdf,
-            o,
-            d,
-            F8::from(starts),
-            F8::from(ends),
-            marched,
-            settings,
-        );
+        let inside = march_x8_between(sdf, o, d, starts, ends, marched, settings);
         for (i, r) in inside.results.iter().enumerate() {
             if marched & (1 << i) == 0 {
                 continue;
             }
             out[i] = match r.outcome {
                 // Left the box (or reached the floor's t) without a hit: the floor, or nothing.
-                Outcome::Miss => analytic(floors[i], r.steps, settings),
+                Outcome::Miss => analytic(floors[i], r.steps, &lane_settings(i)),
                 _ => *r,
             };
         }
@@ -208,8 +231,66 @@ pub fn march_layout<S: Sdf + ?Sized>(
     ray: &Ray,
     settings: &MarchSettings,
 ) -> MarchResult {
-    let rays = [*ray; LANES];
-    march_layout_x8(sdf, layout, &rays, 1, settings)[0]
+    if S::SIMD {
+        let rays = [*ray; LANES];
+        return march_layout_x8(sdf, layout, &rays, 1, settings)[0];
+    }
+    // Without a packet form: the same decisions, one ray, the scalar loop inside the box.
+    let above = layout.floor.map_or(0.0, |h| ray.origin.y - h);
+    if !(above >= 0.0) {
+        return march(sdf, ray, settings);
+    }
+    let t_floor = match layout.floor {
+        Some(_) if ray.dir.y < 0.0 => above / -ray.dir.y,
+        _ => f32::INFINITY,
+    };
+    let limit = t_floor.min(settings.max_distance);
+    match layout.bounds.ray_interval(ray.origin, ray.dir) {
+        Some((t0, t1)) if t0 < limit => {
+            let inside = MarchSettings {
+                max_distance: t1.min(limit) - t0,
+                ..*settings
+            };
+            let mut r = march_along(|t| sdf.distance(ray.at(t0 + t)), &inside, |_, _| {});
+            r.t += t0;
+            match r.outcome {
+                Outcome::Miss => analytic(t_floor, r.steps, settings),
+                _ => r,
+            }
+        }
+        _ => analytic(t_floor, 0, settings),
+    }
+}
+
+/// [`crate::shadows::hard_shadow`] through `layout`: the floor and the box instead of the
+/// whole ray (a shadow ray that misses the box costs no evaluation at all).
+#[must_use]
+pub fn hard_shadow_layout<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    origin: Vec3,
+    to_light: Vec3,
+    light_distance: f32,
+    settings: &MarchSettings,
+) -> ShadowRay {
+    let (ray, reach) = match shadow_ray(origin, to_light, light_distance, settings.max_distance) {
+        Ok(r) => r,
+        Err(done) => return done,
+    };
+    let settings = MarchSettings {
+        max_distance: reach,
+        ..*settings
+    };
+    let r = march_layout(sdf, layout, &ray, &settings);
+    ShadowRay {
+        visibility: match r.outcome {
+            Outcome::Hit | Outcome::Inside => 0.0,
+            Outcome::Miss | Outcome::StepLimit | Outcome::Invalid => 1.0,
+        },
+        evals: r.evals,
+        steps: r.steps,
+        outcome: r.outcome,
+    }
 }
 
 /// Look for a point that breaks `layout` as a bound of `sdf`: sample `n` points of the box
@@ -253,6 +334,52 @@ pub fn layout_violation<S: Sdf + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn packet_slab_test_matches_the_scalar_one() {
+        let b = Aabb::new(Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 1.0, 2.0));
+        let mut seed = 11u32;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        for k in 0..2000 {
+            let o: [Vec3; 8] =
+                std::array::from_fn(|_| Vec3::new(rnd() * 3.0, rnd() * 3.0, rnd() * 3.0));
+            let d: [Vec3; 8] = std::array::from_fn(|i| {
+                // Some axis-parallel rays too (direction components of exactly 0).
+                let v = Vec3::new(rnd(), rnd(), rnd());
+                if (k + i) % 5 == 0 {
+                    Vec3::new(v.x, 0.0, 0.0)
+                } else {
+                    v
+                }
+                .normalize_or(Vec3::X)
+            });
+            let (t0, t1, hit) = b.ray_interval_x8(Vec3x8::from_lanes(&o), Vec3x8::from_lanes(&d));
+            let (t0, t1) = (t0.to_array(), t1.to_array());
+            for i in 0..8 {
+                match b.ray_interval(o[i], d[i]) {
+                    Some((a, c)) => {
+                        assert!(hit & (1 << i) != 0, "{} {}", o[i], d[i]);
+                        assert!(
+                            (t0[i] - a).abs() <= 1e-5 * a.abs().max(1.0),
+                            "{} vs {a}",
+                            t0[i]
+                        );
+                        assert!(
+                            (t1[i] - c).abs() <= 1e-5 * c.abs().max(1.0),
+                            "{} vs {c}",
+                            t1[i]
+                        );
+                    }
+                    None => assert!(hit & (1 << i) == 0, "{} {}", o[i], d[i]),
+                }
+            }
+        }
+    }
 
     #[test]
     fn slab_test_matches_sampling() {

@@ -429,9 +429,9 @@ pub fn gamma_22(x: f32) -> f32 {
     let i = (bits >> GAMMA_SHIFT) as usize;
     let table = gamma_table();
     let (a, b) = (table[i], table[i + 1]);
-    let lo = f32::from_bits((i as u32) << GAMMA_SHIFT);
-    let hi = f32::from_bits(((i + 1) as u32) << GAMMA_SHIFT);
-    let f = if hi > lo { (x - lo) / (hi - lo) } else { 0.0 };
+    // A bucket lies within one binade, where the mantissa is linear in x: the low bits are
+    // the position inside the bucket.
+    let f = (bits & ((1 << GAMMA_SHIFT) - 1)) as f32 * (1.0 / (1 << GAMMA_SHIFT) as f32);
     a + (b - a) * f
 }
 

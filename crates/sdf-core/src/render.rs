@@ -8,17 +8,23 @@
 
 use glam::{Vec2, Vec3};
 
+use crate::accel::{hard_shadow_layout, march_layout_x8};
 use crate::camera::Camera;
 use crate::counters::Counters;
 use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, lambert};
-use crate::march::{march, MarchSettings, Outcome};
+use crate::march::{march, MarchResult, MarchSettings, Outcome};
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
+use crate::packet::{
+    hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, LANES,
+};
 use crate::post::{fog_exponential_amount, height_fog_depth};
 use crate::ray::Ray;
 use crate::scene::{Fog, Material, Scene, ShadingModel, Shadows, MAX_LIGHTS};
 use crate::sdf::Sdf;
-use crate::shading::PixelShader;
-use crate::shadows::{hard_shadow, shadow_origin, soft_shadow, soft_shadow_improved};
+use crate::shading::{packet_of, span_rays, PixelShader};
+use crate::shadows::{
+    hard_shadow, shadow_origin, soft_shadow, soft_shadow_improved, Penumbra, SoftShadowSettings,
+};
 
 /// The work a frame of a scene needs, derived once per frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,6 +108,9 @@ pub struct SceneShader<'a, S> {
     pub scene: &'a Scene<S>,
     /// What to do for it.
     pub plan: RenderPlan,
+    /// March less where the scene allows it ([`Sdf::layout`], see [`crate::accel`]): primary
+    /// and hard-shadow rays meet the floor analytically and march only inside the box.
+    pub march_less: bool,
 }
 
 impl<'a, S: Sdf> SceneShader<'a, S> {
@@ -111,6 +120,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         SceneShader {
             scene,
             plan: RenderPlan::of(scene),
+            march_less: true,
         }
     }
 
@@ -145,7 +155,10 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
                     max_distance: reach,
                     ..*m
                 };
-                hard_shadow(s, origin, dir, reach, &settings)
+                match self.layout() {
+                    Some(layout) => hard_shadow_layout(s, &layout, origin, dir, reach, &settings),
+                    None => hard_shadow(s, origin, dir, reach, &settings),
+                }
             }
             Shadows::Soft { k } => soft_shadow(s, origin, dir, reach, k, steps),
             Shadows::Improved { k } => soft_shadow_improved(s, origin, dir, reach, k, steps),
@@ -157,6 +170,20 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     /// Light leaving the surface point `p` (normal `n`) toward the viewer along `v`.
     #[inline]
     pub fn direct(&self, p: Vec3, n: Vec3, v: Vec3, id: u16, c: &mut Counters) -> Vec3 {
+        self.direct_with(p, n, v, id, &mut Vis::Trace, c)
+    }
+
+    /// [`Self::direct`], with the lights' visibility from `vis`.
+    #[inline]
+    fn direct_with(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+        id: u16,
+        vis: &mut Vis<'_>,
+        c: &mut Counters,
+    ) -> Vec3 {
         let m: &Material = self.scene.material(id);
         let e = &self.scene.effects;
         if e.shading == ShadingModel::Flat {
@@ -187,7 +214,21 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             if f.max_element() <= 0.0 {
                 continue;
             }
-            let vis = self.visibility(i, p, n, inc.dir, inc.distance, c);
+            let vis = match vis {
+                Vis::Trace => self.visibility(i, p, n, inc.dir, inc.distance, c),
+                Vis::Record(queries) => {
+                    if self.plan.shadows[i].casts() {
+                        let m = &self.scene.march;
+                        queries[i] = Some(ShadowQuery {
+                            origin: shadow_origin(p, n, m.epsilon),
+                            dir: inc.dir,
+                            distance: inc.distance.min(m.max_distance),
+                        });
+                    }
+                    1.0
+                }
+                Vis::Replay(answers) => answers[i],
+            };
             sum += f * inc.radiance * vis;
         }
         sum
@@ -225,13 +266,38 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     /// Linear radiance seen along `ray`: the primary march (counted as primary), then up to
     /// the plan's bounces of reflection (counted as reflection rays).
     pub fn radiance(&self, ray: &Ray, c: &mut Counters) -> Vec3 {
+        self.radiance_from(ray, None, Vis::Trace, c)
+    }
+
+    /// The scene's layout when this shader marches less (and the settings allow it).
+    #[inline]
+    fn layout(&self) -> Option<crate::accel::Layout> {
+        if self.march_less && !(self.scene.march.relaxation > 1.0) {
+            self.scene.sdf.layout()
+        } else {
+            None
+        }
+    }
+
+    /// [`Self::radiance`], with the primary march (and the normal at its hit) already done
+    /// when `first` is given (the packet path marches eight primary rays at once).
+    fn radiance_from(
+        &self,
+        ray: &Ray,
+        first: Option<(MarchResult, Option<Vec3>)>,
+        mut first_vis: Vis<'_>,
+        c: &mut Counters,
+    ) -> Vec3 {
         let scene = self.scene;
         let e = &scene.effects;
         let mut colour = Vec3::ZERO;
         let mut throughput = Vec3::ONE;
         let mut ray = *ray;
         for depth in 0..=self.plan.bounces {
-            let r = march(&scene.sdf, &ray, &scene.march);
+            let (r, known_normal) = match (depth, first) {
+                (0, Some(f)) => f,
+                _ => (march(&scene.sdf, &ray, &scene.march), None),
+            };
             if depth == 0 {
                 c.primary(&r);
             } else {
@@ -263,7 +329,9 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             // Flat shading without a reflection needs no normal: do not pay for one.
             let needs_normal = e.shading.uses_lights() || reflects;
             let n = if needs_normal {
-                normal(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, -ray.dir)
+                known_normal.unwrap_or_else(|| {
+                    normal(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, -ray.dir)
+                })
             } else {
                 -ray.dir
             };
@@ -276,7 +344,11 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             if depth > 0 {
                 c.reflection_evals += surface_evals;
             }
-            let local = self.direct(p, n, -ray.dir, id, c);
+            let local = if depth == 0 {
+                self.direct_with(p, n, -ray.dir, id, &mut first_vis, c)
+            } else {
+                self.direct(p, n, -ray.dir, id, c)
+            };
             // Fog between the ray's origin and this hit dims everything seen here, the
             // reflection included, and adds its own colour once.
             let (through, fog_colour) = self.fog_segment(&ray, r.t);
@@ -324,6 +396,54 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     }
 }
 
+impl<S: Sdf> SceneShader<'_, S> {
+    /// Answer the recorded shadow queries of a span, one packet march per light, and count
+    /// the rays as the scalar path would.
+    fn packet_shadows(
+        &self,
+        queries: &[[Option<ShadowQuery>; MAX_LIGHTS]; LANES],
+        answers: &mut [[f32; MAX_LIGHTS]; LANES],
+        c: &mut Counters,
+    ) {
+        let scene = self.scene;
+        let layout = self.layout();
+        let steps = scene.effects.shadow_steps;
+        let rules = SoftShadowSettings::default();
+        for light in 0..self.plan.lights {
+            let lane: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| queries[i][light]);
+            if lane.iter().all(Option::is_none) {
+                continue;
+            }
+            let rays = match self.plan.shadows[light] {
+                Shadows::None => continue,
+                Shadows::Hard => hard_shadows_x8(&scene.sdf, layout.as_ref(), &lane, &scene.march),
+                Shadows::Soft { k } => {
+                    soft_shadows_x8(&scene.sdf, &lane, k, steps, Penumbra::Classic, &rules)
+                }
+                Shadows::Improved { k } => {
+                    soft_shadows_x8(&scene.sdf, &lane, k, steps, Penumbra::Improved, &rules)
+                }
+            };
+            for (i, r) in rays.iter().enumerate() {
+                if let Some(r) = r {
+                    r.record(c);
+                    answers[i][light] = r.visibility;
+                }
+            }
+        }
+    }
+}
+
+/// Where the shading of a surface point gets each light's visibility from.
+enum Vis<'q> {
+    /// March the shadow ray here and now (the plain way).
+    Trace,
+    /// Only note the shadow rays the shading asks for (visibility 1 meanwhile).
+    Record(&'q mut [Option<ShadowQuery>; MAX_LIGHTS]),
+    /// The answers of the packet march of the noted rays.
+    Replay(&'q [f32; MAX_LIGHTS]),
+}
+
 impl<S: Sdf> PixelShader for SceneShader<'_, S> {
     #[inline]
     fn shade(&self, x: u32, y: u32, width: u32, height: u32, c: &mut Counters) -> Vec3 {
@@ -338,5 +458,74 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
 
     fn max_steps(&self) -> u32 {
         self.scene.march.max_steps
+    }
+
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        c: &mut Counters,
+    ) {
+        let scene = self.scene;
+        if !S::SIMD || scene.march.relaxation > 1.0 {
+            // No packet form: pixel by pixel, the plain way.
+            for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+                let before = c.primary_steps;
+                *o = self.shade(x0 + i as u32, y, width, height, c);
+                *s = (c.primary_steps - before) as u32;
+            }
+            return;
+        }
+        let (rays, active) = span_rays(&scene.camera, x0, y, width, height, out.len());
+        let results = match self.layout() {
+            Some(layout) => march_layout_x8(&scene.sdf, &layout, &rays, active, &scene.march),
+            None => {
+                let (o, d) = packet_of(&rays);
+                march_x8(&scene.sdf, o, d, active, &scene.march).results
+            }
+        };
+        // The normals of the primary hits, eight at once (bit-equal to `normal`), when the
+        // shading or a reflection needs them.
+        let wants_normal = scene.effects.shading.uses_lights() || self.plan.bounces > 0;
+        let surfaces = results
+            .iter()
+            .any(|r| r.outcome == Outcome::Hit || Self::nearly_hit(r));
+        let normals = (wants_normal && surfaces).then(|| {
+            let p = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].at(results[i].t)));
+            let back = Vec3x8::from_lanes(&std::array::from_fn(|i| -rays[i].dir));
+            normal_x8(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+        });
+        // Shadow rays as packets too: a first pass records the rays the shading asks for,
+        // one packet march per light answers them, and the real pass uses the answers.
+        let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
+        let packet_shadows = self.plan.shadow_lights() > 0 && self.plan.bounces == 0;
+        if packet_shadows {
+            let mut queries = [[None; MAX_LIGHTS]; LANES];
+            let mut scratch = Counters::default();
+            for (i, q) in queries.iter_mut().enumerate().take(out.len()) {
+                let first = Some((results[i], normals.map(|n| n[i])));
+                let _ = self.radiance_from(&rays[i], first, Vis::Record(q), &mut scratch);
+            }
+            self.packet_shadows(&queries, &mut answers, c);
+        }
+        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+            let n = normals.map(|n| n[i]);
+            let vis = if packet_shadows {
+                Vis::Replay(&answers[i])
+            } else {
+                Vis::Trace
+            };
+            let linear = self.radiance_from(&rays[i], Some((results[i], n)), vis, c);
+            let uv01 = Vec2::new(
+                ((x0 + i as u32) as f32 + 0.5) / width as f32,
+                (y as f32 + 0.5) / height as f32,
+            );
+            *o = self.display(linear, uv01);
+            *s = results[i].steps;
+        }
     }
 }

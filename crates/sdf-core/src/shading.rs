@@ -12,7 +12,7 @@ use crate::camera::Camera;
 use crate::counters::Counters;
 use crate::march::{march, MarchResult, MarchSettings, Outcome};
 use crate::normals::{normal, NormalMethod, DEFAULT_NORMAL_STEP};
-use crate::packet::{march_x8, Vec3x8, LANES};
+use crate::packet::{march_x8, normal_x8, Vec3x8, LANES};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
 
@@ -146,17 +146,27 @@ impl<S: Sdf> SimpleShader<S> {
     #[inline]
     pub fn shade_ray(&self, ray: &Ray, counters: &mut Counters) -> Vec3 {
         let r = march(&self.sdf, ray, &self.march);
-        self.shade_marched(ray, &r, counters)
+        self.shade_marched(ray, &r, None, counters)
     }
 
     /// Colour of a primary ray whose march ended with `r` (counted in `counters`).
     #[inline]
-    fn shade_marched(&self, ray: &Ray, r: &MarchResult, counters: &mut Counters) -> Vec3 {
+    /// `normal`: the surface normal at the hit if the caller has it already (the packet path
+    /// computes eight at once), else it is estimated here.
+    fn shade_marched(
+        &self,
+        ray: &Ray,
+        r: &MarchResult,
+        normal_at_hit: Option<Vec3>,
+        counters: &mut Counters,
+    ) -> Vec3 {
         counters.primary(r);
         match r.outcome {
             Outcome::Hit => {
                 let p = ray.at(r.t);
-                let n = normal(&self.sdf, p, self.normals, DEFAULT_NORMAL_STEP, -ray.dir);
+                let n = normal_at_hit.unwrap_or_else(|| {
+                    normal(&self.sdf, p, self.normals, DEFAULT_NORMAL_STEP, -ray.dir)
+                });
                 counters.sdf_evals += u64::from(self.normals.evals());
                 let lin = match self.mode {
                     SimpleMode::Normals => return 0.5 + 0.5 * n,
@@ -219,12 +229,20 @@ impl<S: Sdf> PixelShader for SimpleShader<S> {
                 march_x8(&self.sdf, o, d, active, &self.march).results
             }
         });
+        // Normals of the hits, eight at once (bit-equal to `normal`, tested).
+        let normals = results.as_ref().and_then(|r| {
+            r.iter().any(|r| r.outcome == Outcome::Hit).then(|| {
+                let p = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].at(r[i].t)));
+                let back = Vec3x8::from_lanes(&std::array::from_fn(|i| -rays[i].dir));
+                normal_x8(&self.sdf, p, self.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+            })
+        });
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let r = match &results {
                 Some(r) => r[i],
                 None => march(&self.sdf, &rays[i], &self.march),
             };
-            *o = self.shade_marched(&rays[i], &r, counters);
+            *o = self.shade_marched(&rays[i], &r, normals.map(|n| n[i]), counters);
             *s = r.steps;
         }
     }

@@ -110,7 +110,7 @@ pub fn shadow_origin(p: Vec3, n: Vec3, epsilon: f32) -> Vec3 {
 /// `light_distance`: positive finite = the distance; `+∞` or NaN = `fallback` (a directional
 /// light); zero or negative = the light is at the origin (lit).
 #[inline]
-fn shadow_ray(
+pub(crate) fn shadow_ray(
     origin: Vec3,
     to_light: Vec3,
     light_distance: f32,
@@ -292,73 +292,146 @@ pub fn soft_shadow_with<S: Sdf + ?Sized>(
     method: Penumbra,
     rules: &SoftShadowSettings,
 ) -> ShadowRay {
-    let (ray, reach) = match shadow_ray(origin, to_light, light_distance, f32::MAX) {
-        Ok(r) => r,
+    let mut march = match SoftShadowMarch::start(origin, to_light, light_distance, k, method, rules)
+    {
+        Ok(m) => m,
         Err(done) => return done,
     };
-    let k = if k > 0.0 && k.is_finite() { k } else { HARD_K };
-    let t_min = if rules.t_min > 0.0 && rules.t_min.is_finite() {
-        rules.t_min
-    } else {
-        1e-3
-    };
-    let min_step = if rules.min_step > 0.0 {
-        rules.min_step
-    } else {
-        1e-4
-    };
-    let max_step = rules.max_step.max(min_step);
+    while let Some(p) = march.next_point(max_steps) {
+        march.feed(sdf.distance(p));
+    }
+    march.finish()
+}
 
-    let mut res = 1.0_f32;
-    let mut t = t_min;
-    let mut previous: Option<(f32, f32)> = None; // (ph, step to the current sample)
-    let mut steps = 0;
-    let mut outcome = Outcome::StepLimit;
-    while steps < max_steps {
-        if !(t < reach) {
-            outcome = Outcome::Miss;
-            break;
+/// The soft-shadow march of [`soft_shadow_with`] as a state machine: ask it for the next point
+/// ([`SoftShadowMarch::next_point`]), feed it the distance there ([`SoftShadowMarch::feed`]),
+/// and [`SoftShadowMarch::finish`] it. [`soft_shadow_with`] is this loop; the packet path
+/// runs eight of them in lock step with one SIMD evaluation per step, so both give the same
+/// result bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoftShadowMarch {
+    ray: Ray,
+    reach: f32,
+    k: f32,
+    method: Penumbra,
+    min_step: f32,
+    max_step: f32,
+    smooth: bool,
+    res: f32,
+    t: f32,
+    previous: Option<(f32, f32)>,
+    steps: u32,
+    outcome: Outcome,
+    done: bool,
+}
+
+impl SoftShadowMarch {
+    /// A march from `origin` toward the light, or the answer when none is needed.
+    pub fn start(
+        origin: Vec3,
+        to_light: Vec3,
+        light_distance: f32,
+        k: f32,
+        method: Penumbra,
+        rules: &SoftShadowSettings,
+    ) -> Result<SoftShadowMarch, ShadowRay> {
+        let (ray, reach) = shadow_ray(origin, to_light, light_distance, f32::MAX)?;
+        let k = if k > 0.0 && k.is_finite() { k } else { HARD_K };
+        let t_min = if rules.t_min > 0.0 && rules.t_min.is_finite() {
+            rules.t_min
+        } else {
+            1e-3
+        };
+        let min_step = if rules.min_step > 0.0 {
+            rules.min_step
+        } else {
+            1e-4
+        };
+        Ok(SoftShadowMarch {
+            ray,
+            reach,
+            k,
+            method,
+            min_step,
+            max_step: rules.max_step.max(min_step),
+            smooth: rules.smooth,
+            res: 1.0,
+            t: t_min,
+            previous: None, // (ph, step to the current sample)
+            steps: 0,
+            outcome: Outcome::StepLimit,
+            done: false,
+        })
+    }
+
+    /// Where the next distance is needed, or `None` when the march is over (at most
+    /// `max_steps` evaluations).
+    #[inline]
+    pub fn next_point(&mut self, max_steps: u32) -> Option<Vec3> {
+        if self.done || self.steps >= max_steps {
+            self.done = true;
+            return None;
         }
-        let h = sdf.distance(ray.at(t));
-        steps += 1;
+        if !(self.t < self.reach) {
+            self.outcome = Outcome::Miss;
+            self.done = true;
+            return None;
+        }
+        Some(self.ray.at(self.t))
+    }
+
+    /// The distance `h` at the point [`SoftShadowMarch::next_point`] gave.
+    #[inline]
+    pub fn feed(&mut self, h: f32) {
+        self.steps += 1;
         if h.is_nan() {
-            outcome = Outcome::Invalid;
-            break;
+            self.outcome = Outcome::Invalid;
+            self.done = true;
+            return;
         }
         if h < 0.0 {
-            res = 0.0;
-            outcome = Outcome::Hit;
-            break;
+            self.res = 0.0;
+            self.outcome = Outcome::Hit;
+            self.done = true;
+            return;
         }
         if h == f32::INFINITY {
-            outcome = Outcome::Miss;
-            break;
+            self.outcome = Outcome::Miss;
+            self.done = true;
+            return;
         }
+        let (k, t) = (self.k, self.t);
         let classic = k * h / t;
-        let estimate = match (method, previous) {
+        let estimate = match (self.method, self.previous) {
             (Penumbra::Improved, Some((ph, s))) => match closest_approach(h, ph, s) {
                 Some((y, d)) if t - y > 0.0 => k * d / (t - y),
                 _ => classic,
             },
             _ => classic,
         };
-        res = res.min(estimate);
-        if res < RES_BLOCKED {
-            res = 0.0;
-            outcome = Outcome::Hit;
-            break;
+        self.res = self.res.min(estimate);
+        if self.res < RES_BLOCKED {
+            self.res = 0.0;
+            self.outcome = Outcome::Hit;
+            self.done = true;
+            return;
         }
-        let step = h.max(min_step).min(max_step);
-        previous = Some((h, step));
-        t += step;
+        let step = h.max(self.min_step).min(self.max_step);
+        self.previous = Some((h, step));
+        self.t += step;
     }
-    let res = res.clamp(0.0, 1.0);
-    let visibility = if rules.smooth { smoothstep01(res) } else { res };
-    ShadowRay {
-        visibility,
-        evals: steps,
-        steps,
-        outcome,
+
+    /// The shadow ray's answer.
+    #[must_use]
+    pub fn finish(&self) -> ShadowRay {
+        let res = self.res.clamp(0.0, 1.0);
+        let visibility = if self.smooth { smoothstep01(res) } else { res };
+        ShadowRay {
+            visibility,
+            evals: self.steps,
+            steps: self.steps,
+            outcome: self.outcome,
+        }
     }
 }
 

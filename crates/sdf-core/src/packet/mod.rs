@@ -11,11 +11,15 @@
 //! equal). Lanes that have stopped are masked out; their evaluations are not counted.
 
 mod march;
+mod normals;
 mod primitives;
+mod shadows;
 mod vec;
 
 pub use march::{march_x8, march_x8_between, MarchX8};
+pub use normals::{gradient_x8, normal_x8};
 pub use primitives::{
     sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8,
 };
+pub use shadows::{hard_shadows_x8, soft_shadows_x8, ShadowQuery};
 pub use vec::{Vec3x8, F8, LANES};
