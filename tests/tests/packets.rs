@@ -1,0 +1,121 @@
+//! The fast paths draw what the plain code draws.
+//!
+//! * Packets (eight rays per SIMD step) against the plain per-pixel loop: the same pixels and
+//!   the same counters, bit for bit, for every shading model and shadow mode.
+//! * Marching less (analytic floor, bounding box) against the plain loop given steps enough to
+//!   converge: within `Tolerance::STRICT_RENDER`.
+
+use sdf_app::frame::pack;
+use sdf_app::{render_shader, Counters, Frame};
+use sdf_core::render::SceneShader;
+use sdf_core::scene::{ShadingModel, Shadows};
+use sdf_core::scenes::BasicObjects;
+use sdf_core::shading::PixelShader;
+use sdf_tests::golden::{compare, frame_image, Tolerance};
+
+const W: u32 = 320;
+const H: u32 = 180;
+
+/// Render pixel by pixel with `PixelShader::shade` (no packets), single-threaded.
+fn render_plain<S: PixelShader>(shader: &S) -> (Frame, Counters) {
+    let mut frame = Frame::new(W, H);
+    let mut c = Counters::default();
+    for y in 0..H {
+        for x in 0..W {
+            let colour = shader.shade(x, y, W, H, &mut c);
+            frame.pixels[(y * W + x) as usize] = pack(colour, &mut c);
+        }
+    }
+    (frame, c)
+}
+
+fn render_packets<S: PixelShader>(shader: &S) -> (Frame, Counters) {
+    let mut frame = Frame::new(W, H);
+    let c = render_shader(&mut frame, shader, false);
+    (frame, c)
+}
+
+fn all_modes() -> Vec<(ShadingModel, Shadows)> {
+    let mut v = Vec::new();
+    for shading in ShadingModel::ALL {
+        for shadows in [
+            Shadows::None,
+            Shadows::Hard,
+            Shadows::Soft { k: 8.0 },
+            Shadows::Improved { k: 8.0 },
+        ] {
+            v.push((shading, shadows));
+        }
+    }
+    v
+}
+
+#[test]
+fn scene_packets_equal_the_plain_loop_bit_for_bit() {
+    for (shading, shadows) in all_modes() {
+        let scene = BasicObjects::scene(shading, shadows);
+        let shader = SceneShader {
+            march_less: false,
+            ..SceneShader::new(&scene)
+        };
+        let (plain, pc) = render_plain(&shader);
+        let (fast, fc) = render_packets(&shader);
+        assert_eq!(pc, fc, "{shading:?} {shadows:?}: counters");
+        let off = plain
+            .pixels
+            .iter()
+            .zip(&fast.pixels)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(off, 0, "{shading:?} {shadows:?}: {off} pixels differ");
+    }
+}
+
+#[test]
+fn scene_march_less_equals_the_converged_plain_loop() {
+    for (shading, shadows) in all_modes() {
+        let mut scene = BasicObjects::scene(shading, shadows);
+        let fast = SceneShader::new(&scene);
+        assert!(fast.march_less);
+        let (fast_img, fc) = render_packets(&fast);
+        scene.march.max_steps = 4096;
+        let plain = SceneShader {
+            march_less: false,
+            ..SceneShader::new(&scene)
+        };
+        let (plain_img, pc) = render_packets(&plain);
+        let cmp = compare(
+            &frame_image(&fast_img),
+            &frame_image(&plain_img),
+            &Tolerance::STRICT_RENDER,
+        );
+        assert!(
+            cmp.within(&Tolerance::STRICT_RENDER),
+            "{shading:?} {shadows:?}: {cmp:?}"
+        );
+        // Marching less is the point: far fewer primary steps.
+        assert!(
+            fc.primary_steps * 4 < pc.primary_steps,
+            "{shading:?} {shadows:?}: {} vs {} steps",
+            fc.primary_steps,
+            pc.primary_steps
+        );
+        assert_eq!(fc.nonfinite_pixels, 0);
+    }
+}
+
+#[test]
+fn chapter_two_packets_equal_the_plain_loop() {
+    let args = <ch02_3d::Args as clap::Parser>::parse_from(["ch02-3d", "--plain-march"]);
+    for mode in [
+        sdf_core::shading::SimpleMode::Light,
+        sdf_core::shading::SimpleMode::Normals,
+    ] {
+        let mut chapter = ch02_3d::BasicObjectsChapter::new(&args).unwrap();
+        chapter.shader.mode = mode;
+        let (plain, pc) = render_plain(&chapter.shader);
+        let (fast, fc) = render_packets(&chapter.shader);
+        assert_eq!(pc, fc, "{mode:?}");
+        assert!(plain.pixels == fast.pixels, "{mode:?}");
+    }
+}
