@@ -295,14 +295,16 @@ pub fn hard_shadow_layout<S: Sdf + ?Sized>(
 
 /// Look for a point that breaks `layout` as a bound of `sdf`: sample `n` points of the box
 /// `region` (outside the layout's box and above its floor) and return the first where the
-/// scene's distance is smaller than both the floor's and the box's, i.e. where some surface
-/// would lie outside the box. `None` when every sample is consistent. For the scenes' tests.
+/// scene's distance times `lipschitz` (the factor a scene divides its field by, 1 for an
+/// exact field) is smaller than both the floor's and the box's distance, i.e. where some
+/// surface could lie outside the box. `None` when every sample is consistent. For tests.
 #[must_use]
 pub fn layout_violation<S: Sdf + ?Sized>(
     sdf: &S,
     layout: &Layout,
     region: Aabb,
     n: u32,
+    lipschitz: f32,
 ) -> Option<(Vec3, f32, f32)> {
     let mut seed = 0x9e37_79b9_u32;
     let mut rnd = move || {
@@ -322,7 +324,7 @@ pub fn layout_violation<S: Sdf + ?Sized>(
         if to_floor < 0.0 {
             continue;
         }
-        let d = sdf.distance(p);
+        let d = sdf.distance(p) * lipschitz;
         let allowed = to_box.min(to_floor);
         if d < allowed - 1e-5 {
             return Some((p, d, allowed));

@@ -8,7 +8,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::accel::{hard_shadow_layout, march_layout_x8};
+use crate::accel::{hard_shadow_layout, march_layout, march_layout_x8};
 use crate::camera::Camera;
 use crate::counters::Counters;
 use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, lambert};
@@ -279,6 +279,16 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         }
     }
 
+    /// March `ray` through the scene: through its layout when this shader marches less.
+    #[inline]
+    fn trace(&self, ray: &Ray) -> MarchResult {
+        let scene = self.scene;
+        match self.layout() {
+            Some(layout) => march_layout(&scene.sdf, &layout, ray, &scene.march),
+            None => march(&scene.sdf, ray, &scene.march),
+        }
+    }
+
     /// [`Self::radiance`], with the primary march (and the normal at its hit) already done
     /// when `first` is given (the packet path marches eight primary rays at once).
     fn radiance_from(
@@ -296,7 +306,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         for depth in 0..=self.plan.bounces {
             let (r, known_normal) = match (depth, first) {
                 (0, Some(f)) => f,
-                _ => (march(&scene.sdf, &ray, &scene.march), None),
+                _ => (self.trace(&ray), None),
             };
             if depth == 0 {
                 c.primary(&r);

@@ -172,7 +172,7 @@ mod tests {
         let layout = BasicObjects.layout().unwrap();
         let region = Aabb::new(Vec3::new(-8.0, -1.0, -8.0), Vec3::new(8.0, 6.0, 8.0));
         assert_eq!(
-            layout_violation(&BasicObjects, &layout, region, 200_000),
+            layout_violation(&BasicObjects, &layout, region, 200_000, 1.0),
             None
         );
         // The check is real: a box that misses the cube is caught.
@@ -180,7 +180,7 @@ mod tests {
             bounds: Aabb::new(layout.bounds.min, Vec3::new(1.0, 3.0, 2.0)),
             ..layout
         };
-        assert!(layout_violation(&BasicObjects, &small, region, 200_000).is_some());
+        assert!(layout_violation(&BasicObjects, &small, region, 200_000, 1.0).is_some());
     }
 
     #[test]

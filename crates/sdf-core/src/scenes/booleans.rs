@@ -9,6 +9,7 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -325,6 +326,54 @@ impl Sdf for BooleansScene {
             s = s.union(object(bound, Self::PAIR_A, &|p| self.pair(p, i)));
         }
         s
+    }
+
+    /// The floor `y = 0` and the box around the frame, the cut cube and sphere and the three
+    /// pairs (each pair's spheres grown by half the blend width, which bounds every smooth
+    /// union). Subtractions and intersections only remove, so their first shape bounds them.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let around = |c: Vec3, half: Vec3| Aabb::new(c - half, c + half);
+        let mut bounds = around(Self::FRAME_CENTRE, Vec3::splat(Self::FRAME_HALF))
+            .union(around(Self::CUBE_CENTRE, Vec3::splat(Self::CUBE_HALF)))
+            .union(around(
+                Self::SPHERE_CENTRE,
+                Vec3::splat(Self::SPHERE_RADIUS),
+            ));
+        let grow = Self::PAIR_RADIUS + 0.5 * self.k().max(0.0);
+        for i in 0..3 {
+            let reach = (Self::PAIR_AXIS * Self::PAIR_OFFSETS[i]).abs() + Vec3::splat(grow);
+            bounds = bounds.union(around(Self::PAIR_CENTRES[i], reach));
+        }
+        Some(Layout {
+            floor: Some(0.0),
+            bounds: bounds.grown(0.02),
+        })
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+    use crate::accel::layout_violation;
+
+    #[test]
+    fn layout_is_a_bound_for_every_operator() {
+        let region = Aabb::new(Vec3::new(-7.0, -1.0, -5.0), Vec3::new(7.0, 7.0, 7.0));
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            for smooth in [None, Some(SmoothKind::Quadratic), Some(SmoothKind::Round)] {
+                for k in [0.2, 0.8] {
+                    let scene = BooleansScene::new(op, smooth, k);
+                    let layout = scene.layout().unwrap();
+                    let l = scene.lipschitz();
+                    assert_eq!(
+                        layout_violation(&scene, &layout, region, 100_000, l),
+                        None,
+                        "{op:?} {smooth:?} k={k}"
+                    );
+                }
+            }
+        }
     }
 }
 

@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -126,5 +127,36 @@ impl Sdf for PbrPlayground {
             Self::sphere_id(col as usize, row as usize),
         );
         Sample::new(sd_plane(p, 0.0), Self::FLOOR).union(sphere)
+    }
+
+    /// The floor `y = 0` and the box around the 5 × 5 spheres.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let last = (Self::N - 1) as f32 * Self::SPACING;
+        let r = Vec3::splat(Self::RADIUS);
+        let bounds = Aabb::new(
+            Self::ORIGIN - r,
+            Self::ORIGIN + Vec3::new(last, last, 0.0) + r,
+        );
+        Some(Layout {
+            floor: Some(0.0),
+            bounds: bounds.grown(0.01),
+        })
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+    use crate::accel::layout_violation;
+
+    #[test]
+    fn layout_is_a_bound() {
+        let layout = PbrPlayground.layout().unwrap();
+        let region = Aabb::new(Vec3::new(-6.0, -1.0, -4.0), Vec3::new(6.0, 7.0, 4.0));
+        assert_eq!(
+            layout_violation(&PbrPlayground, &layout, region, 200_000, 1.0),
+            None
+        );
     }
 }
