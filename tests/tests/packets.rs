@@ -8,9 +8,11 @@
 use sdf_app::frame::pack;
 use sdf_app::{render_shader, Counters, Frame};
 use sdf_core::render::SceneShader;
+use sdf_core::scene::Scene;
 use sdf_core::scene::{ShadingModel, Shadows};
-use sdf_core::scenes::BasicObjects;
+use sdf_core::scenes::{BasicObjects, PbrPlayground};
 use sdf_core::shading::PixelShader;
+use sdf_core::Sdf;
 use sdf_tests::golden::{compare, frame_image, Tolerance};
 
 const W: u32 = 320;
@@ -50,24 +52,39 @@ fn all_modes() -> Vec<(ShadingModel, Shadows)> {
     v
 }
 
-#[test]
-fn scene_packets_equal_the_plain_loop_bit_for_bit() {
-    for (shading, shadows) in all_modes() {
-        let scene = BasicObjects::scene(shading, shadows);
+/// Packets (march-less off, so both paths march the whole ray) against pixel by pixel.
+fn assert_packets_equal_plain<S: Sdf>(scene: &Scene<S>, label: &str) {
+    assert!(S::SIMD, "{label}: the scene has a packet form");
+    for march_less in [false, true] {
         let shader = SceneShader {
-            march_less: false,
-            ..SceneShader::new(&scene)
+            march_less,
+            ..SceneShader::new(scene)
         };
         let (plain, pc) = render_plain(&shader);
         let (fast, fc) = render_packets(&shader);
-        assert_eq!(pc, fc, "{shading:?} {shadows:?}: counters");
+        assert_eq!(pc, fc, "{label} march_less={march_less}: counters");
         let off = plain
             .pixels
             .iter()
             .zip(&fast.pixels)
             .filter(|(a, b)| a != b)
             .count();
-        assert_eq!(off, 0, "{shading:?} {shadows:?}: {off} pixels differ");
+        assert_eq!(
+            off, 0,
+            "{label} march_less={march_less}: {off} pixels differ"
+        );
+    }
+}
+
+#[test]
+fn scene_packets_equal_the_plain_loop_bit_for_bit() {
+    for (shading, shadows) in all_modes() {
+        let scene = BasicObjects::scene(shading, shadows);
+        assert_packets_equal_plain(&scene, &format!("basic objects {shading:?} {shadows:?}"));
+    }
+    for shading in ShadingModel::ALL {
+        let scene = PbrPlayground::scene(shading);
+        assert_packets_equal_plain(&scene, &format!("PBR playground {shading:?}"));
     }
 }
 

@@ -22,4 +22,4 @@ pub use primitives::{
     sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8,
 };
 pub use shadows::{hard_shadows_x8, soft_shadows_x8, ShadowQuery};
-pub use vec::{Vec3x8, F8, LANES};
+pub use vec::{round_x8, Vec3x8, F8, LANES};

@@ -156,3 +156,50 @@ impl Neg for Vec3x8 {
         }
     }
 }
+
+/// Lane-wise `f32::round` (halves away from zero), bit for bit: `floor(|x|)`, plus one when
+/// the fraction is at least a half, with the sign of `x`.
+#[inline]
+#[must_use]
+pub fn round_x8(x: F8) -> F8 {
+    use wide::CmpGe;
+    let a = x.abs();
+    let t = a.floor();
+    let up = (a - t).cmp_ge(F8::splat(0.5));
+    (t + (up & F8::ONE)).copysign(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_matches_f32_round() {
+        let mut xs = vec![
+            0.5f32,
+            -0.5,
+            1.5,
+            -2.5,
+            0.49999997,
+            -0.49999997,
+            2.4999998,
+            0.0,
+            -0.0,
+            1e7 + 0.5,
+            8388609.0,
+        ];
+        let mut seed = 3u32;
+        for _ in 0..10_000 {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            xs.push((seed >> 8) as f32 / 65536.0 - 128.0);
+        }
+        for chunk in xs.chunks(8) {
+            let mut lanes = [0.0f32; 8];
+            lanes[..chunk.len()].copy_from_slice(chunk);
+            let got = round_x8(F8::from(lanes)).to_array();
+            for (g, x) in got.iter().zip(lanes) {
+                assert_eq!(g.to_bits(), x.round().to_bits(), "{x}");
+            }
+        }
+    }
+}

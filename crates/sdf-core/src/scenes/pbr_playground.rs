@@ -7,6 +7,7 @@ use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
+use crate::packet::{round_x8, sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::primitives::{sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{Sample, Sdf};
@@ -129,6 +130,28 @@ impl Sdf for PbrPlayground {
         Sample::new(sd_plane(p, 0.0), Self::FLOOR).union(sphere)
     }
 
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        let last = F8::splat((Self::N - 1) as f32);
+        let s = F8::splat(Self::SPACING);
+        let o = Self::ORIGIN;
+        let col = round_x8((p.x - F8::splat(o.x)) / s)
+            .fast_max(F8::ZERO)
+            .fast_min(last);
+        let row = round_x8((p.y - F8::splat(o.y)) / s)
+            .fast_max(F8::ZERO)
+            .fast_min(last);
+        let centre = Vec3x8 {
+            x: F8::splat(o.x) + col * s,
+            y: F8::splat(o.y) + row * s,
+            z: F8::splat(o.z) + F8::ZERO * s,
+        };
+        let sphere = sd_sphere_x8(p - centre, Self::RADIUS);
+        sd_plane_x8(p, 0.0).fast_min(sphere)
+    }
+
     /// The floor `y = 0` and the box around the 5 × 5 spheres.
     #[inline]
     fn layout(&self) -> Option<Layout> {
@@ -158,5 +181,29 @@ mod layout_tests {
             layout_violation(&PbrPlayground, &layout, region, 200_000, 1.0),
             None
         );
+    }
+
+    #[test]
+    fn packet_distance_equals_scalar() {
+        use crate::packet::Vec3x8;
+        let mut seed = 9u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32
+        };
+        for _ in 0..5000 {
+            let p: [Vec3; 8] = std::array::from_fn(|_| {
+                Vec3::new(rnd() * 8.0 - 4.0, rnd() * 6.0 - 0.5, rnd() * 3.0 - 1.5)
+            });
+            let got = PbrPlayground.distance_x8(Vec3x8::from_lanes(&p)).to_array();
+            for i in 0..8 {
+                assert_eq!(
+                    got[i].to_bits(),
+                    PbrPlayground.distance(p[i]).to_bits(),
+                    "{}",
+                    p[i]
+                );
+            }
+        }
     }
 }
