@@ -184,20 +184,46 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         vis: &mut Vis<'_>,
         c: &mut Counters,
     ) -> Vec3 {
+        if self.scene.effects.shading == ShadingModel::Flat {
+            return self.scene.material(id).albedo;
+        }
+        let terms = match vis {
+            Vis::Replay(_, terms) => **terms,
+            _ => self.light_terms(p, n, v, id),
+        };
+        let mut sum = terms.ambient;
+        for i in 0..self.plan.lights {
+            if terms.lit & (1 << i) == 0 {
+                continue;
+            }
+            let vis = match vis {
+                Vis::Trace => self.visibility(i, p, n, terms.dir[i], terms.distance[i], c),
+                Vis::Replay(answers, _) => answers[i],
+            };
+            sum += terms.light[i] * vis;
+        }
+        sum
+    }
+
+    /// What each light contributes at `p` before its shadow: the ambient term, and per
+    /// light that reaches the surface (`n·l > 0` and a non-zero BRDF) the BRDF times the
+    /// light's radiance, its direction and distance.
+    #[inline]
+    fn light_terms(&self, p: Vec3, n: Vec3, v: Vec3, id: u16) -> LightTerms {
         let m: &Material = self.scene.material(id);
         let e = &self.scene.effects;
-        if e.shading == ShadingModel::Flat {
-            return m.albedo;
-        }
         let specular = RenderPlan::bit(self.plan.specular, self.material_index(id));
-        let mut sum = e.ambient * m.albedo;
+        let mut terms = LightTerms {
+            ambient: e.ambient * m.albedo,
+            ..LightTerms::default()
+        };
         for (i, light) in self.scene.lights.iter().enumerate().take(self.plan.lights) {
             let inc = light.incident(p);
             if n.dot(inc.dir) <= 0.0 {
                 continue; // the unlit side: no shading, no shadow ray
             }
             let f = match e.shading {
-                ShadingModel::Flat => unreachable!("handled above"),
+                ShadingModel::Flat => continue,
                 ShadingModel::Lambert => m.albedo * lambert(n, inc.dir),
                 ShadingModel::BlinnPhong => {
                     let diffuse = m.albedo * lambert(n, inc.dir);
@@ -214,24 +240,23 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             if f.max_element() <= 0.0 {
                 continue;
             }
-            let vis = match vis {
-                Vis::Trace => self.visibility(i, p, n, inc.dir, inc.distance, c),
-                Vis::Record(queries) => {
-                    if self.plan.shadows[i].casts() {
-                        let m = &self.scene.march;
-                        queries[i] = Some(ShadowQuery {
-                            origin: shadow_origin(p, n, m.epsilon),
-                            dir: inc.dir,
-                            distance: inc.distance.min(m.max_distance),
-                        });
-                    }
-                    1.0
-                }
-                Vis::Replay(answers) => answers[i],
-            };
-            sum += f * inc.radiance * vis;
+            terms.lit |= 1 << i;
+            terms.light[i] = f * inc.radiance;
+            terms.dir[i] = inc.dir;
+            terms.distance[i] = inc.distance;
         }
-        sum
+        terms
+    }
+
+    /// The shadow ray light `i` needs at `p`, if it casts shadows.
+    #[inline]
+    fn shadow_query(&self, i: usize, p: Vec3, n: Vec3, terms: &LightTerms) -> Option<ShadowQuery> {
+        let m = &self.scene.march;
+        self.plan.shadows[i].casts().then(|| ShadowQuery {
+            origin: shadow_origin(p, n, m.epsilon),
+            dir: terms.dir[i],
+            distance: terms.distance[i].min(m.max_distance),
+        })
     }
 
     /// Fog over the segment `0..t` of `ray`: (fraction of the light that gets through, the
@@ -448,10 +473,25 @@ impl<S: Sdf> SceneShader<'_, S> {
 enum Vis<'q> {
     /// March the shadow ray here and now (the plain way).
     Trace,
-    /// Only note the shadow rays the shading asks for (visibility 1 meanwhile).
-    Record(&'q mut [Option<ShadowQuery>; MAX_LIGHTS]),
-    /// The answers of the packet march of the noted rays.
-    Replay(&'q [f32; MAX_LIGHTS]),
+    /// The answers of the packet march of the noted rays, and the light terms computed when
+    /// they were noted.
+    Replay(&'q [f32; MAX_LIGHTS], &'q LightTerms),
+}
+
+/// The lights' contributions at a surface point before shadowing
+/// ([`SceneShader::light_terms`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct LightTerms {
+    /// `ambient · albedo`.
+    ambient: Vec3,
+    /// Bit `i`: light `i` reaches the surface.
+    lit: u16,
+    /// BRDF times radiance of each light that reaches it.
+    light: [Vec3; MAX_LIGHTS],
+    /// Unit direction toward each light.
+    dir: [Vec3; MAX_LIGHTS],
+    /// Distance to each light.
+    distance: [f32; MAX_LIGHTS],
 }
 
 impl<S: Sdf> PixelShader for SceneShader<'_, S> {
@@ -512,20 +552,31 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
         // Shadow rays as packets too: a first pass records the rays the shading asks for,
         // one packet march per light answers them, and the real pass uses the answers.
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
+        let mut terms = [LightTerms::default(); LANES];
         let packet_shadows = self.plan.shadow_lights() > 0 && self.plan.bounces == 0;
-        if packet_shadows {
+        if let (true, Some(normals)) = (packet_shadows, normals) {
             let mut queries = [[None; MAX_LIGHTS]; LANES];
-            let mut scratch = Counters::default();
-            for (i, q) in queries.iter_mut().enumerate().take(out.len()) {
-                let first = Some((results[i], normals.map(|n| n[i])));
-                let _ = self.radiance_from(&rays[i], first, Vis::Record(q), &mut scratch);
+            for i in 0..out.len() {
+                let r = &results[i];
+                if !(r.outcome == Outcome::Hit || Self::nearly_hit(r)) {
+                    continue;
+                }
+                // The surface point as `radiance_from` finds it (same p, n and material).
+                let p = rays[i].at(r.t);
+                let id = scene.sdf.sample(p).material;
+                terms[i] = self.light_terms(p, normals[i], -rays[i].dir, id);
+                for (l, q) in queries[i].iter_mut().enumerate().take(self.plan.lights) {
+                    if terms[i].lit & (1 << l) != 0 {
+                        *q = self.shadow_query(l, p, normals[i], &terms[i]);
+                    }
+                }
             }
             self.packet_shadows(&queries, &mut answers, c);
         }
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let n = normals.map(|n| n[i]);
-            let vis = if packet_shadows {
-                Vis::Replay(&answers[i])
+            let vis = if packet_shadows && normals.is_some() {
+                Vis::Replay(&answers[i], &terms[i])
             } else {
                 Vis::Trace
             };

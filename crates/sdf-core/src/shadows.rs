@@ -54,7 +54,7 @@ pub const SHADOW_OFFSET_FACTOR: f32 = 2.0;
 pub const HARD_K: f32 = 1e4;
 
 /// Below this penumbra estimate the light counts as blocked (visibility exactly 0).
-const RES_BLOCKED: f32 = 1e-3;
+pub(crate) const RES_BLOCKED: f32 = 1e-3;
 
 /// What a shadow ray found.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -253,7 +253,7 @@ pub fn closest_approach(h: f32, ph: f32, s: f32) -> Option<(f32, f32)> {
 /// `smoothstep(0, 1, x) = 3x² - 2x³` for `x` in `[0, 1]`.
 #[inline]
 #[must_use]
-fn smoothstep01(x: f32) -> f32 {
+pub(crate) fn smoothstep01(x: f32) -> f32 {
     x * x * (3.0 - 2.0 * x)
 }
 
@@ -310,19 +310,19 @@ pub fn soft_shadow_with<S: Sdf + ?Sized>(
 /// result bit for bit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SoftShadowMarch {
-    ray: Ray,
-    reach: f32,
-    k: f32,
-    method: Penumbra,
-    min_step: f32,
-    max_step: f32,
-    smooth: bool,
-    res: f32,
-    t: f32,
-    previous: Option<(f32, f32)>,
-    steps: u32,
-    outcome: Outcome,
-    done: bool,
+    pub(crate) ray: Ray,
+    pub(crate) reach: f32,
+    pub(crate) k: f32,
+    pub(crate) method: Penumbra,
+    pub(crate) min_step: f32,
+    pub(crate) max_step: f32,
+    pub(crate) smooth: bool,
+    pub(crate) res: f32,
+    pub(crate) t: f32,
+    pub(crate) previous: Option<(f32, f32)>,
+    pub(crate) steps: u32,
+    pub(crate) outcome: Outcome,
+    pub(crate) done: bool,
 }
 
 impl SoftShadowMarch {

@@ -8,7 +8,11 @@ use crate::accel::{march_layout_until_x8, Layout};
 use crate::march::{MarchSettings, Outcome};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
-use crate::shadows::{shadow_ray, Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings};
+use wide::{CmpEq, CmpGt, CmpLt, CmpNe};
+
+use crate::shadows::{
+    shadow_ray, Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED,
+};
 
 /// A shadow ray to trace: from `origin` toward a light in direction `dir`, `distance` away
 /// (`+inf` for a directional light), as the shading asks for it.
@@ -75,8 +79,9 @@ pub fn hard_shadows_x8<S: Sdf + ?Sized>(
     out
 }
 
-/// [`crate::shadows::soft_shadow_with`] for up to eight queries: eight
-/// [`SoftShadowMarch`]es in lock step, one `distance_x8` per step.
+/// [`crate::shadows::soft_shadow_with`] for up to eight queries, in SIMD lanes: the
+/// [`SoftShadowMarch`] steps with the same operations in the same order, lane-wise, so each
+/// lane's answer equals the scalar one bit for bit (tested).
 #[must_use]
 pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     sdf: &S,
@@ -87,49 +92,124 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     rules: &SoftShadowSettings,
 ) -> [Option<ShadowRay>; LANES] {
     let mut out = [None; LANES];
-    let mut marches = [None::<SoftShadowMarch>; LANES];
+    let mut starts = [None::<SoftShadowMarch>; LANES];
+    let mut live = 0u32;
     for (i, q) in queries.iter().enumerate() {
         let Some(q) = q else { continue };
         match SoftShadowMarch::start(q.origin, q.dir, q.distance, k, method, rules) {
-            Ok(m) => marches[i] = Some(m),
+            Ok(m) => {
+                starts[i] = Some(m);
+                live |= 1 << i;
+            }
             Err(done) => out[i] = Some(done),
         }
     }
-    loop {
-        let mut points = [Vec3::ZERO; LANES];
-        let mut live = 0u32;
-        for (i, slot) in marches.iter_mut().enumerate() {
-            let Some(m) = slot else { continue };
-            match m.next_point(max_steps) {
-                Some(p) => {
-                    points[i] = p;
-                    live |= 1 << i;
-                }
-                None => {
-                    out[i] = Some(m.finish());
-                    *slot = None;
-                }
+    let Some(any) = starts.iter().flatten().next().copied() else {
+        return out;
+    };
+    let m: [SoftShadowMarch; LANES] = std::array::from_fn(|i| starts[i].unwrap_or(any));
+    let lanes = |f: &dyn Fn(&SoftShadowMarch) -> f32| {
+        F8::from(std::array::from_fn::<f32, LANES, _>(|i| f(&m[i])))
+    };
+    let o = Vec3x8::from_lanes(&std::array::from_fn(|i| m[i].ray.origin));
+    let d = Vec3x8::from_lanes(&std::array::from_fn(|i| m[i].ray.dir));
+    let reach = lanes(&|m| m.reach);
+    let kk = lanes(&|m| m.k);
+    let min_step = lanes(&|m| m.min_step);
+    let max_step = lanes(&|m| m.max_step);
+    let mut t = lanes(&|m| m.t);
+    let mut res = F8::ONE;
+    let mut ph = F8::ZERO;
+    let mut ps = F8::ZERO;
+    let mut has_prev = F8::ZERO;
+    let improved = method == Penumbra::Improved;
+    let (zero, two) = (F8::ZERO, F8::splat(2.0));
+    let blocked = F8::splat(RES_BLOCKED);
+    let mut outcome = [Outcome::StepLimit; LANES];
+    let mut steps = [0u32; LANES];
+    let mut res_final = [1.0f32; LANES];
+    let mut finish = |mask: u32, why: Outcome, res: F8, live: &mut u32, steps_now: u32| {
+        let r = res.to_array();
+        for i in 0..LANES {
+            if mask & (1 << i) != 0 {
+                outcome[i] = why;
+                res_final[i] = r[i];
+                steps[i] = steps_now;
+                *live &= !(1 << i);
             }
+        }
+    };
+    let mut step = 0u32;
+    while live != 0 {
+        if step >= max_steps {
+            finish(live, Outcome::StepLimit, res, &mut live, step);
+            break;
+        }
+        let past = (!t.cmp_lt(reach)).move_mask() as u32 & live;
+        if past != 0 {
+            finish(past, Outcome::Miss, res, &mut live, step);
+            if live == 0 {
+                break;
+            }
+        }
+        let h = sdf.distance_x8(o + d * t);
+        step += 1;
+        let nan = h.cmp_ne(h).move_mask() as u32 & live;
+        if nan != 0 {
+            finish(nan, Outcome::Invalid, res, &mut live, step);
+        }
+        let neg = h.cmp_lt(zero).move_mask() as u32 & live;
+        if neg != 0 {
+            finish(neg, Outcome::Hit, zero, &mut live, step);
+        }
+        let inf = h.cmp_eq(F8::splat(f32::INFINITY)).move_mask() as u32 & live;
+        if inf != 0 {
+            finish(inf, Outcome::Miss, res, &mut live, step);
         }
         if live == 0 {
-            return out;
+            break;
         }
-        // Idle lanes evaluate a live lane's point (finite, and cheap to ignore).
-        let any = points[live.trailing_zeros() as usize];
-        for (i, p) in points.iter_mut().enumerate() {
-            if live & (1 << i) == 0 {
-                *p = any;
-            }
+        let classic = kk * h / t;
+        let estimate = if improved {
+            // closest_approach(h, ph, s), then k·d / (t - y) where it applies.
+            let s = ps;
+            let meets = has_prev
+                & s.cmp_gt(zero)
+                & h.cmp_gt(zero)
+                & ph.cmp_gt(zero)
+                & s.cmp_lt(h + ph)
+                & s.cmp_gt((h - ph).abs());
+            let y = (h * h - ph * ph + s * s) / (two * s);
+            let d2 = (h - y) * (h + y);
+            let fine = meets
+                & d2.cmp_gt(zero)
+                & d2.cmp_lt(F8::splat(f32::INFINITY))
+                & (t - y).cmp_gt(zero);
+            fine.blend(kk * d2.sqrt() / (t - y), classic)
+        } else {
+            classic
+        };
+        res = res.fast_min(estimate);
+        let gone = res.cmp_lt(blocked).move_mask() as u32 & live;
+        if gone != 0 {
+            finish(gone, Outcome::Hit, zero, &mut live, step);
         }
-        let h = sdf.distance_x8(Vec3x8::from_lanes(&points)).to_array();
-        for (i, slot) in marches.iter_mut().enumerate() {
-            if live & (1 << i) != 0 {
-                if let Some(m) = slot {
-                    m.feed(h[i]);
-                }
-            }
+        let st = h.fast_max(min_step).fast_min(max_step);
+        ph = h;
+        ps = st;
+        has_prev = F8::from(f32::from_bits(u32::MAX));
+        t += st;
+    }
+    for i in 0..LANES {
+        if starts[i].is_some() {
+            let mut m = m[i];
+            m.res = res_final[i];
+            m.steps = steps[i];
+            m.outcome = outcome[i];
+            out[i] = Some(m.finish());
         }
     }
+    out
 }
 
 #[cfg(test)]

@@ -157,6 +157,17 @@ impl Neg for Vec3x8 {
     }
 }
 
+/// `floor` of non-negative lanes with SSE2 only (`wide`'s `floor` calls libm per lane on
+/// the baseline x86-64 target): truncate through i32, step down where that rounded up;
+/// lanes of 2^23 and more are integers already.
+#[inline]
+fn floor_nonnegative(a: F8) -> F8 {
+    use wide::{CmpGe, CmpGt};
+    let t = a.fast_trunc_int().round_float();
+    let t = t - (t.cmp_gt(a) & F8::ONE);
+    a.cmp_ge(F8::splat(8_388_608.0)).blend(a, t)
+}
+
 /// Lane-wise `f32::round` (halves away from zero), bit for bit: `floor(|x|)`, plus one when
 /// the fraction is at least a half, with the sign of `x`.
 #[inline]
@@ -164,7 +175,7 @@ impl Neg for Vec3x8 {
 pub fn round_x8(x: F8) -> F8 {
     use wide::CmpGe;
     let a = x.abs();
-    let t = a.floor();
+    let t = floor_nonnegative(a);
     let up = (a - t).cmp_ge(F8::splat(0.5));
     (t + (up & F8::ONE)).copysign(x)
 }
