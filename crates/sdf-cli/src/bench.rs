@@ -10,10 +10,12 @@ use clap::{Args, Parser};
 use sdf_app::{Chapter, Counters, Frame, FrameContext};
 use serde::Serialize;
 
-/// Every chapter `sdf bench` knows, in order.
-pub const CHAPTERS: [&str; 7] = [
+/// Every chapter `sdf bench` knows, in order, and `basic-objects`: the target
+/// scene (chapter 4's basic objects, Blinn-Phong, one point light with a hard shadow).
+pub const CHAPTERS: [&str; 8] = [
     "ch01-2d",
     "ch02-3d",
+    "basic-objects",
     "ch03-lighting",
     "ch04-shadows",
     "ch05-reflections",
@@ -24,8 +26,9 @@ pub const CHAPTERS: [&str; 7] = [
 /// Flags of `sdf bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Chapters to measure (default: all): ch01-2d, ch02-3d, ch03-lighting, ch04-shadows,
-    /// ch05-reflections, ch06-booleans, ch07-terrain.
+    /// Chapters to measure (default: all): ch01-2d, ch02-3d, basic-objects (chapter 4 with
+    /// hard shadows), ch03-lighting, ch04-shadows, ch05-reflections, ch06-booleans,
+    /// ch07-terrain.
     scenes: Vec<String>,
     /// Frames to time per chapter (after one warm-up frame).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -42,6 +45,10 @@ pub struct BenchArgs {
     /// Print a JSON list of rows instead of a table.
     #[arg(long)]
     json: bool,
+    /// Skip the textbook frames (every fast path off: ray by ray, whole scene) that give the
+    /// speedup column.
+    #[arg(long)]
+    no_textbook: bool,
 }
 
 /// One row of the table.
@@ -73,6 +80,11 @@ pub struct BenchRow {
     pub height: u32,
     /// Frames timed.
     pub frames: u32,
+    /// Median milliseconds per frame with every fast path off (the textbook loop), timed
+    /// interleaved with the fast frames; `None` with `--no-textbook`.
+    pub textbook_ms: Option<f64>,
+    /// `textbook_ms / ms_median`.
+    pub speedup: Option<f64>,
 }
 
 /// Run `sdf bench`.
@@ -135,9 +147,14 @@ fn bench_named(name: &str, args: &BenchArgs) -> Result<BenchRow, String> {
             measure(name, $krate::$ty::new(&a)?, args)
         }};
     }
+    if name == "basic-objects" {
+        argv[0] = "ch04-shadows".into();
+        argv.extend(["--shadows".to_string(), "hard".to_string()]);
+    }
     Ok(match name {
         "ch01-2d" => chapter!(ch01_2d, Basics2d),
         "ch02-3d" => chapter!(ch02_3d, BasicObjectsChapter),
+        "basic-objects" => chapter!(ch04_shadows, Demo),
         "ch03-lighting" => chapter!(ch03_lighting, Demo),
         "ch04-shadows" => chapter!(ch04_shadows, Demo),
         "ch05-reflections" => chapter!(ch05_reflections, Demo),
@@ -157,14 +174,25 @@ fn measure<C: Chapter>(name: &str, mut chapter: C, args: &BenchArgs) -> BenchRow
     };
     let _ = chapter.render(&mut frame, &ctx);
     let mut ms = Vec::with_capacity(args.frames as usize);
+    let mut textbook = Vec::with_capacity(args.frames as usize);
     let mut counters = Counters::default();
+    // Fast and textbook frames alternate, so a noisy neighbour slows both alike.
     for _ in 0..args.frames {
         let start = Instant::now();
         counters = chapter.render(&mut frame, &ctx);
         ms.push(start.elapsed().as_secs_f64() * 1e3);
+        if !args.no_textbook {
+            sdf_core::accel::set_textbook(true);
+            let start = Instant::now();
+            let _ = chapter.render(&mut frame, &ctx);
+            textbook.push(start.elapsed().as_secs_f64() * 1e3);
+            sdf_core::accel::set_textbook(false);
+        }
     }
     ms.sort_by(f64::total_cmp);
+    textbook.sort_by(f64::total_cmp);
     let median = ms[ms.len() / 2];
+    let textbook_ms = textbook.get(textbook.len() / 2).copied();
     let pixels = f64::from(args.width) * f64::from(args.height);
     let rays = (counters.primary_rays + counters.shadow_rays + counters.reflection_rays) as f64;
     let seconds = median / 1e3;
@@ -182,17 +210,32 @@ fn measure<C: Chapter>(name: &str, mut chapter: C, args: &BenchArgs) -> BenchRow
         width: args.width,
         height: args.height,
         frames: args.frames,
+        textbook_ms,
+        speedup: textbook_ms.map(|t| t / median),
     }
 }
 
 fn print_table(rows: &[BenchRow]) {
     println!(
-        "{:<18} {:>8} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9}",
-        "scene", "fps", "ms", "min ms", "Mrays/s", "Mevals/s", "steps/px", "evals/px"
+        "{:<18} {:>8} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>10} {:>8}",
+        "scene",
+        "fps",
+        "ms",
+        "min ms",
+        "Mrays/s",
+        "Mevals/s",
+        "steps/px",
+        "evals/px",
+        "textbook",
+        "speedup"
     );
     for r in rows {
+        let (tb, sp) = match (r.textbook_ms, r.speedup) {
+            (Some(t), Some(s)) => (format!("{t:.2}"), format!("{s:.1}x")),
+            _ => ("-".into(), "-".into()),
+        };
         println!(
-            "{:<18} {:>8.1} {:>9.2} {:>9.2} {:>9.2} {:>10.1} {:>9.1} {:>9.1}",
+            "{:<18} {:>8.1} {:>9.2} {:>9.2} {:>9.2} {:>10.1} {:>9.1} {:>9.1} {:>10} {:>8}",
             r.scene,
             r.fps,
             r.ms_median,
@@ -200,12 +243,14 @@ fn print_table(rows: &[BenchRow]) {
             r.mrays_per_s,
             r.mevals_per_s,
             r.steps_per_px,
-            r.evals_per_px
+            r.evals_per_px,
+            tb,
+            sp
         );
     }
     if let Some(r) = rows.first() {
         println!(
-            "{}x{}, {} threads, median of {} frames after one warm-up",
+            "{}x{}, {} threads, median of {} frames after one warm-up; textbook = every fast path off (ray by ray, whole scene), frames interleaved",
             r.width, r.height, r.threads, r.frames
         );
     }
@@ -225,6 +270,8 @@ mod tests {
             assert!(row.fps > 0.0 && row.fps.is_finite(), "{row:?}");
             assert!(row.ms_min <= row.ms_median && row.ms_median <= row.ms_max);
             assert!(row.evals_per_px > 0.0);
+            let speedup = row.speedup.expect("textbook frames are timed by default");
+            assert!(speedup > 0.0 && speedup.is_finite(), "{row:?}");
         }
         assert!(bench_named("ch99", &args).is_err());
     }

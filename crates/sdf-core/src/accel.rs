@@ -23,6 +23,22 @@ use crate::ray::Ray;
 use crate::sdf::Sdf;
 use crate::shadows::{shadow_ray, ShadowRay};
 
+static TEXTBOOK: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Switch every fast path off (packets, layouts) or back on, process-wide: with `true` the
+/// renderers march ray by ray through the whole scene, the textbook way. For measuring what
+/// the fast paths pay (`sdf bench` prints the speedup) and for comparing images.
+pub fn set_textbook(on: bool) {
+    TEXTBOOK.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether [`set_textbook`] switched the fast paths off.
+#[inline]
+#[must_use]
+pub fn textbook() -> bool {
+    TEXTBOOK.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// An axis-aligned box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {

@@ -8,7 +8,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::accel::{hard_shadow_layout, march_layout, march_layout_x8};
+use crate::accel::{hard_shadow_layout, march_layout, march_layout_x8, textbook};
 use crate::camera::Camera;
 use crate::counters::Counters;
 use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, lambert};
@@ -297,7 +297,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     /// The scene's layout when this shader marches less (and the settings allow it).
     #[inline]
     fn layout(&self) -> Option<crate::accel::Layout> {
-        if self.march_less && !(self.scene.march.relaxation > 1.0) {
+        if self.march_less && !(self.scene.march.relaxation > 1.0) && !textbook() {
             self.scene.sdf.layout()
         } else {
             None
@@ -521,7 +521,7 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
         c: &mut Counters,
     ) {
         let scene = self.scene;
-        if !S::SIMD || scene.march.relaxation > 1.0 {
+        if !S::SIMD || scene.march.relaxation > 1.0 || textbook() {
             // No packet form: pixel by pixel, the plain way.
             for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
                 let before = c.primary_steps;

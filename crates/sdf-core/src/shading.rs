@@ -219,7 +219,7 @@ impl<S: Sdf> PixelShader for SimpleShader<S> {
         counters: &mut Counters,
     ) {
         let (rays, active) = span_rays(&self.camera, x0, y, width, height, out.len());
-        let packet = S::SIMD && !(self.march.relaxation > 1.0);
+        let packet = S::SIMD && !(self.march.relaxation > 1.0) && !crate::accel::textbook();
         let results = packet.then(|| match self.sdf.layout() {
             Some(layout) if self.march_less => {
                 march_layout_x8(&self.sdf, &layout, &rays, active, &self.march)
