@@ -187,9 +187,13 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         if self.scene.effects.shading == ShadingModel::Flat {
             return self.scene.material(id).albedo;
         }
-        let terms = match vis {
-            Vis::Replay(_, terms) => **terms,
-            _ => self.light_terms(p, n, v, id),
+        let computed;
+        let terms: &LightTerms = match vis {
+            Vis::Replay(_, terms) => terms,
+            _ => {
+                computed = self.light_terms(p, n, v, id);
+                &computed
+            }
         };
         let mut sum = terms.ambient;
         for i in 0..self.plan.lights {
@@ -319,7 +323,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     fn radiance_from(
         &self,
         ray: &Ray,
-        first: Option<(MarchResult, Option<Vec3>)>,
+        first: Option<(MarchResult, Option<Vec3>, Option<u16>)>,
         mut first_vis: Vis<'_>,
         c: &mut Counters,
     ) -> Vec3 {
@@ -329,9 +333,9 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         let mut throughput = Vec3::ONE;
         let mut ray = *ray;
         for depth in 0..=self.plan.bounces {
-            let (r, known_normal) = match (depth, first) {
+            let (r, known_normal, known_material) = match (depth, first) {
                 (0, Some(f)) => f,
-                _ => (self.trace(&ray), None),
+                _ => (self.trace(&ray), None, None),
             };
             if depth == 0 {
                 c.primary(&r);
@@ -358,7 +362,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
                 }
             }
             let p = ray.at(r.t);
-            let id = scene.sdf.sample(p).material;
+            let id = known_material.unwrap_or_else(|| scene.sdf.sample(p).material);
             let reflects = depth < self.plan.bounces
                 && RenderPlan::bit(self.plan.reflective, self.material_index(id));
             // Flat shading without a reflection needs no normal: do not pay for one.
@@ -434,9 +438,13 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
 impl<S: Sdf> SceneShader<'_, S> {
     /// Answer the recorded shadow queries of a span, one packet march per light, and count
     /// the rays as the scalar path would.
+    #[allow(clippy::too_many_arguments)]
     fn packet_shadows(
         &self,
-        queries: &[[Option<ShadowQuery>; MAX_LIGHTS]; LANES],
+        points: &[Vec3; LANES],
+        normals: &[Vec3; LANES],
+        terms: &[LightTerms; LANES],
+        lit: u32,
         answers: &mut [[f32; MAX_LIGHTS]; LANES],
         c: &mut Counters,
     ) {
@@ -445,7 +453,12 @@ impl<S: Sdf> SceneShader<'_, S> {
         let steps = scene.effects.shadow_steps;
         let rules = SoftShadowSettings::default();
         for light in 0..self.plan.lights {
-            let lane: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| queries[i][light]);
+            let lane: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| {
+                let reaches = lit & (1 << i) != 0 && terms[i].lit & (1 << light) != 0;
+                reaches
+                    .then(|| self.shadow_query(light, points[i], normals[i], &terms[i]))
+                    .flatten()
+            });
             if lane.iter().all(Option::is_none) {
                 continue;
             }
@@ -551,27 +564,28 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
         });
         // Shadow rays as packets too: a first pass records the rays the shading asks for,
         // one packet march per light answers them, and the real pass uses the answers.
+        // Their materials, eight at once (`Sdf::material_x8`, equal to `sample`'s).
+        let materials = surfaces.then(|| {
+            let p = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].at(results[i].t)));
+            scene.sdf.material_x8(p)
+        });
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
         let mut terms = [LightTerms::default(); LANES];
         let packet_shadows = self.plan.shadow_lights() > 0 && self.plan.bounces == 0;
-        if let (true, Some(normals)) = (packet_shadows, normals) {
-            let mut queries = [[None; MAX_LIGHTS]; LANES];
+        if let (true, Some(normals), Some(materials)) = (packet_shadows, normals, materials) {
+            let mut points = [Vec3::ZERO; LANES];
+            let mut lit = 0u32;
             for i in 0..out.len() {
                 let r = &results[i];
                 if !(r.outcome == Outcome::Hit || Self::nearly_hit(r)) {
                     continue;
                 }
                 // The surface point as `radiance_from` finds it (same p, n and material).
-                let p = rays[i].at(r.t);
-                let id = scene.sdf.sample(p).material;
-                terms[i] = self.light_terms(p, normals[i], -rays[i].dir, id);
-                for (l, q) in queries[i].iter_mut().enumerate().take(self.plan.lights) {
-                    if terms[i].lit & (1 << l) != 0 {
-                        *q = self.shadow_query(l, p, normals[i], &terms[i]);
-                    }
-                }
+                points[i] = rays[i].at(r.t);
+                terms[i] = self.light_terms(points[i], normals[i], -rays[i].dir, materials[i]);
+                lit |= 1 << i;
             }
-            self.packet_shadows(&queries, &mut answers, c);
+            self.packet_shadows(&points, &normals, &terms, lit, &mut answers, c);
         }
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let n = normals.map(|n| n[i]);
@@ -580,7 +594,8 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
             } else {
                 Vis::Trace
             };
-            let linear = self.radiance_from(&rays[i], Some((results[i], n)), vis, c);
+            let id = materials.map(|m| m[i]);
+            let linear = self.radiance_from(&rays[i], Some((results[i], n, id)), vis, c);
             let uv01 = Vec2::new(
                 ((x0 + i as u32) as f32 + 0.5) / width as f32,
                 (y as f32 + 0.5) / height as f32,

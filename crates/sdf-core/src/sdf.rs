@@ -61,6 +61,14 @@ pub trait Sdf: Sync {
         None
     }
 
+    /// The materials at eight points (lane `i` equals `sample(p[i]).material`). The default
+    /// samples lane by lane; scenes with a packet form override it.
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; LANES] {
+        let lanes = p.to_lanes();
+        std::array::from_fn(|i| self.sample(lanes[i]).material)
+    }
+
     /// Whether [`Sdf::distance_x8`] is a real SIMD evaluation. Renderers march packets of
     /// eight rays only then; otherwise they march ray by ray (a lane-by-lane fallback would
     /// also evaluate the lanes that have already stopped).

@@ -12,6 +12,7 @@ use crate::packet::{sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_sphere_x8,
 use crate::primitives::{sd_box, sd_capped_cylinder, sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
+use wide::CmpLt;
 
 /// Chapter 2's scene, the slide "Basic Objects": a floor plane, a sphere, a (capped)
 /// cylinder and a box, each with its own material id.
@@ -87,6 +88,29 @@ impl Sdf for BasicObjects {
     }
 
     const SIMD: bool = true;
+
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; 8] {
+        // `sample`'s chain of unions: a later shape wins only where it is strictly nearer.
+        let mut d = sd_plane_x8(p, 0.0);
+        let mut id = F8::splat(f32::from(Self::FLOOR));
+        for (dist, which) in [
+            (
+                sd_sphere_x8(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS),
+                Self::SPHERE,
+            ),
+            (
+                sd_capped_cylinder_x8(p - Self::CYLINDER_CENTRE, 0.45, 1.4),
+                Self::CYLINDER,
+            ),
+            (sd_box_x8(p - Self::BOX_CENTRE, Self::BOX_HALF), Self::BOX),
+        ] {
+            let nearer = dist.cmp_lt(d);
+            d = nearer.blend(dist, d);
+            id = nearer.blend(F8::splat(f32::from(which)), id);
+        }
+        id.to_array().map(|x| x as MaterialId)
+    }
 
     #[inline]
     fn distance_x8(&self, p: Vec3x8) -> F8 {

@@ -152,6 +152,36 @@ impl Sdf for PbrPlayground {
         sd_plane_x8(p, 0.0).fast_min(sphere)
     }
 
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [u16; 8] {
+        let lanes = p.to_lanes();
+        let last = (Self::N - 1) as f32;
+        let s = F8::splat(Self::SPACING);
+        let o = Self::ORIGIN;
+        let col = round_x8((p.x - F8::splat(o.x)) / s)
+            .fast_max(F8::ZERO)
+            .fast_min(F8::splat(last));
+        let row = round_x8((p.y - F8::splat(o.y)) / s)
+            .fast_max(F8::ZERO)
+            .fast_min(F8::splat(last));
+        let sphere = {
+            let centre = Vec3x8 {
+                x: F8::splat(o.x) + col * s,
+                y: F8::splat(o.y) + row * s,
+                z: F8::splat(o.z) + F8::ZERO * s,
+            };
+            sd_sphere_x8(p - centre, Self::RADIUS).to_array()
+        };
+        let (col, row) = (col.to_array(), row.to_array());
+        std::array::from_fn(|i| {
+            if sphere[i] < sd_plane(lanes[i], 0.0) {
+                Self::sphere_id(col[i] as usize, row[i] as usize)
+            } else {
+                Self::FLOOR
+            }
+        })
+    }
+
     /// The floor `y = 0` and the box around the 5 × 5 spheres.
     #[inline]
     fn layout(&self) -> Option<Layout> {
