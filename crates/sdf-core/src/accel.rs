@@ -142,23 +142,28 @@ pub struct Layout {
 /// A result found without marching: the floor at `t`, or nothing before `max_distance`.
 #[inline]
 fn analytic(t_floor: f32, steps: u32, settings: &MarchSettings) -> MarchResult {
-    if t_floor <= settings.max_distance {
-        MarchResult {
-            outcome: Outcome::Hit,
-            t: t_floor,
-            steps,
-            evals: steps,
-            distance: 0.0,
-        }
-    } else {
-        MarchResult {
-            outcome: Outcome::Miss,
-            t: settings.max_distance,
-            steps,
-            evals: steps,
-            distance: f32::MAX,
-        }
-    }
+    let mut r = MarchResult::stopped(Outcome::Miss, 0.0, 0, 0.0);
+    set_analytic(&mut r, t_floor, steps, settings.max_distance);
+    r
+}
+
+/// [`analytic`] written field by field into `r` (a whole-struct store here stalled on
+/// store forwarding: a tenth of the frame).
+#[inline]
+fn set_analytic(r: &mut MarchResult, t_floor: f32, steps: u32, max_distance: f32) {
+    let hit = t_floor <= max_distance;
+    r.outcome = if hit { Outcome::Hit } else { Outcome::Miss };
+    r.t = if hit { t_floor } else { max_distance };
+    r.steps = steps;
+    r.evals = steps;
+    r.distance = if hit { 0.0 } else { f32::MAX };
+}
+
+/// The plain march of one lane (its origin is below the floor): rare, kept out of line.
+#[cold]
+#[inline(never)]
+fn march_plain<S: Sdf + ?Sized>(sdf: &S, ray: &Ray, settings: &MarchSettings) -> MarchResult {
+    march(sdf, ray, settings)
 }
 
 /// March eight rays through `layout`: the floor analytically, the box by sphere tracing
@@ -191,8 +196,7 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
         max_distance: reach[i],
         ..*settings
     };
-    let idle = analytic(f32::INFINITY, 0, settings);
-    let mut out = [idle; LANES];
+    let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
     let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
     let inf = F8::splat(f32::INFINITY);
@@ -216,11 +220,11 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
         if active & (1 << i) == 0 || marched & (1 << i) != 0 {
             continue;
         }
-        out[i] = if below & (1 << i) != 0 {
-            march(sdf, ray, &lane_settings(i))
+        if below & (1 << i) != 0 {
+            out[i] = march_plain(sdf, ray, &lane_settings(i));
         } else {
-            analytic(floors[i], 0, &lane_settings(i))
-        };
+            set_analytic(&mut out[i], floors[i], 0, reach[i]);
+        }
     }
     let (starts, ends) = (t0, t1.fast_min(limit));
     if marched != 0 {
@@ -229,11 +233,11 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
             if marched & (1 << i) == 0 {
                 continue;
             }
-            out[i] = match r.outcome {
+            match r.outcome {
                 // Left the box (or reached the floor's t) without a hit: the floor, or nothing.
-                Outcome::Miss => analytic(floors[i], r.steps, &lane_settings(i)),
-                _ => *r,
-            };
+                Outcome::Miss => set_analytic(&mut out[i], floors[i], r.steps, reach[i]),
+                _ => out[i] = *r,
+            }
         }
     }
     out
