@@ -192,7 +192,7 @@ pub static EXERCISES: &[Exercise] = &[
         "crates/exercises/src/solutions/ch01.rs",
         15,
         c1::march_check,
-        None,
+        Some(c1::march_pictures),
     ),
     exercise(
         "ch02-1",

@@ -132,8 +132,8 @@ impl Picture {
     }
 }
 
-/// A colour for a 2D distance `d` (iq's palette): orange outside, blue inside, dark bands about
-/// 0.04 units apart, white on the surface.
+/// A colour for a 2D distance `d` (after iq's palette): orange outside, blue inside, bands of
+/// iso-distance every 0.25 units (coarse enough for the small pictures), white on the surface.
 #[must_use]
 pub fn field_colour(d: f32) -> Vec3 {
     if !d.is_finite() {
@@ -145,8 +145,8 @@ pub fn field_colour(d: f32) -> Vec3 {
         Vec3::new(0.65, 0.85, 1.0)
     };
     let fade = 1.0 - (-6.0 * d.abs()).exp();
-    let bands = 0.8 + 0.2 * (150.0 * d).cos();
+    let bands = 0.8 + 0.2 * (std::f32::consts::TAU * 4.0 * d).cos();
     let c = base * fade * bands;
-    let rim = 1.0 - ((d.abs() - 0.005).max(0.0) / 0.01).min(1.0);
+    let rim = 1.0 - ((d.abs() - 0.02).max(0.0) / 0.02).min(1.0);
     c.lerp(Vec3::ONE, rim)
 }

@@ -272,10 +272,7 @@ fn cli_writes_yours_and_the_reference_picture() {
         yours, reference,
         "the solution's picture is the reference picture"
     );
-    // Not a visual exercise, and a folder that does not exist: clear errors, exit 2.
-    let (code, _, err) = exercises_bin(&["check", "ch01-2", "--png", png.to_str().unwrap()]);
-    assert_eq!(code, 2, "{err}");
-    assert!(err.contains("no picture"), "{err}");
+    // A folder that does not exist: a clear error, exit 2, before any work.
     let missing = dir.path().join("nope/out.png");
     let (code, _, err) = exercises_bin(&["check", "ch06-2", "--png", missing.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");

@@ -18,8 +18,8 @@
 //! at two circles and a box and compares `t` with the exact ray-circle and ray-box
 //! intersections; a ray that grazes a circle with only 4 steps must report `StepLimit`.
 //!
-//! Check: `cargo run --release -p exercises -- check ch01-2`, or
-//! `cargo test --release -p exercises ch01_march`.
+//! Check: `cargo run --release -p exercises -- check ch01-2` (`--png lamp.png` draws the
+//! scene lit from a lamp by your march), or `cargo test --release -p exercises ch01_march`.
 //! Reference solution: `crates/exercises/src/solutions/ch01.rs`.
 
 use glam::Vec2;

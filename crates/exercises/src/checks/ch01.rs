@@ -1,6 +1,6 @@
 //! Checks of ch01-1 (circle and rectangle) and ch01-2 (the 2D march).
 
-use glam::{DVec2, Vec2};
+use glam::{DVec2, Vec2, Vec3};
 use sdf_core::primitives2d;
 
 use crate::check::{num, vec2, Report, Samples};
@@ -181,6 +181,52 @@ fn exact_hit(o: DVec2, d: DVec2) -> Option<(f64, &'static str)> {
         keep(t0, "the box");
     }
     best
+}
+
+/// The lamp of the march picture: every pixel is marched toward from here.
+const LAMP: Vec2 = Vec2::new(-2.6, -1.9);
+
+/// The scene as seen from [`LAMP`]: a pixel is lit when the march toward it reaches it before
+/// it hits something (`visible(dir, distance)`), dark otherwise; the lamp is a white dot.
+fn lamp_picture(visible: impl Fn(Vec2, f32) -> bool) -> Picture {
+    let (w, h) = (96, 64);
+    Picture::render(w, h, |x, y| {
+        let p = Vec2::new(
+            (x as f32 + 0.5) / w as f32 * 6.0 - 3.0,
+            2.0 - (y as f32 + 0.5) / h as f32 * 4.0,
+        );
+        let to = p - LAMP;
+        if to.length() < 0.08 {
+            return Vec3::ONE;
+        }
+        let c = field_colour(scene(p));
+        if visible(to.normalize(), to.length()) {
+            c
+        } else {
+            c * 0.3
+        }
+    })
+}
+
+/// ch01-2: the scene lit from a lamp with your march, and with the exact intersections. For
+/// looking only (`--png`): pixels at the very edge of a shadow may differ by epsilon.
+#[must_use]
+pub fn march_pictures(v: Variant) -> (Picture, Picture) {
+    let march = march_impl(v);
+    let settings = March2dSettings {
+        epsilon: 1e-3,
+        max_steps: 200,
+        max_distance: 10.0,
+    };
+    (
+        lamp_picture(|dir, dist| {
+            let r = march(scene, LAMP, dir, &settings);
+            !(r.stop == Stop::Hit && r.t < dist)
+        }),
+        lamp_picture(|dir, dist| {
+            exact_hit(LAMP.as_dvec2(), dir.as_dvec2()).map_or(true, |(t, _)| t >= f64::from(dist))
+        }),
+    )
 }
 
 /// ch01-2: 36 rays from around the scene (aimed at the shapes or away from them) against the

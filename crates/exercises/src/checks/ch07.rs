@@ -98,21 +98,31 @@ fn fbm4_normal(x: f32, z: f32) -> Vec3 {
     height_normal(core_fbm(4).sample(Vec2::new(x, z)).gradient)
 }
 
-const SUN: Vec3 = Vec3::new(-0.6, 0.5, 0.3);
+const SUN: Vec3 = Vec3::new(-0.7, 0.6, 0.4);
+
+/// The picture's terrain: the check's fbm, flattened to a quarter of its height so the
+/// relief reads at 0.1 units per pixel.
+fn gentle(x: f32, z: f32) -> f32 {
+    0.25 * fbm4(x, z)
+}
+
+fn gentle_normal(x: f32, z: f32) -> Vec3 {
+    height_normal(0.25 * core_fbm(4).sample(Vec2::new(x, z)).gradient)
+}
 
 fn relief(n: impl Fn(f32, f32) -> Vec3) -> Picture {
     let l = SUN.normalize();
     Picture::render(64, 64, |x, y| {
-        let (px, pz) = (x as f32 * 0.06, y as f32 * 0.06);
+        let (px, pz) = (x as f32 * 0.1, y as f32 * 0.1);
         Vec3::new(0.85, 0.8, 0.7) * (0.1 + 0.9 * n(px, pz).dot(l).max(0.0))
     })
 }
 
-/// ch07-2: the fbm terrain lit with your normals, and with its analytic normals.
+/// ch07-2: the fbm terrain (flattened) lit with your normals, and with its analytic normals.
 #[must_use]
 pub fn normal_pictures(v: Variant) -> (Picture, Picture) {
     let f = normal_impl(v);
-    (relief(|x, z| f(fbm4, x, z, 1e-3)), relief(fbm4_normal))
+    (relief(|x, z| f(gentle, x, z, 1e-3)), relief(gentle_normal))
 }
 
 /// ch07-2: 100 points of the sine landscape (step 0.01) and 100 of the fbm terrain (step
