@@ -63,7 +63,11 @@ fn check_one(e: &Exercise, variant: Variant, png: Option<&Path>) -> Result<bool,
         };
         let (yours, reference) = match exercises::check::guarded_value(|| pictures(variant)) {
             Ok(p) => p,
-            Err(msg) => return Err(format!("cannot render {}: {msg}", e.id)),
+            Err(msg) => {
+                // The check has already said so; no picture is not a usage error.
+                println!("  no picture written: {msg}");
+                return Ok(report.passed());
+            }
         };
         let reference_file = reference_path(path);
         yours.write_png(path)?;
