@@ -184,10 +184,17 @@ impl Samples {
     /// sample, how many were off, and `hint`.
     pub fn finish(self, what: &str, hint: &str) -> Result<String, String> {
         match self.worst {
+            None if self.tolerance == 0.0 => {
+                Ok(format!("{what}: all {} samples right", self.total))
+            }
             None => Ok(format!(
                 "{what}: all {} samples within {}",
                 self.total,
                 num(self.tolerance)
+            )),
+            Some((_, worst)) if self.tolerance == 0.0 => Err(format!(
+                "{what}: {worst}; {} of {} samples wrong\n  hint: {hint}",
+                self.bad, self.total
             )),
             Some((_, worst)) => Err(format!(
                 "{what}: {worst}; {} of {} samples off by more than {}\n  hint: {hint}",
