@@ -50,6 +50,14 @@ pub struct FrameStats {
     pub sdf_evals_per_second: f64,
     /// Threads rayon rendered with.
     pub threads: usize,
+    /// Surface points where ambient occlusion was estimated.
+    pub ao_points: u64,
+    /// SDF evaluations spent on ambient occlusion (part of `sdf_evals`).
+    pub ao_evals: u64,
+    /// Extra primary rays cast for anti-aliasing (part of `primary_rays`).
+    pub aa_samples: u64,
+    /// Pixels that got more than one sample or a coverage blend.
+    pub aa_pixels: u64,
 }
 
 impl FrameStats {
@@ -88,6 +96,10 @@ impl FrameStats {
                 0.0
             },
             threads: rayon::current_num_threads(),
+            ao_points: c.ao_points,
+            ao_evals: c.ao_evals,
+            aa_samples: c.aa_samples,
+            aa_pixels: c.aa_pixels,
         }
     }
 }

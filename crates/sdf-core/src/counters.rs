@@ -36,6 +36,15 @@ pub struct Counters {
     pub other_outcomes: u64,
     /// Pixels whose colour was NaN or infinite and was replaced (should stay 0).
     pub nonfinite_pixels: u64,
+    /// Surface points where ambient occlusion was estimated (0 unless the scene asks for it).
+    pub ao_points: u64,
+    /// The part of `sdf_evals` spent on ambient occlusion (samples along the normal).
+    pub ao_evals: u64,
+    /// Extra primary rays cast for anti-aliasing, beyond one per pixel (also in
+    /// `primary_rays`).
+    pub aa_samples: u64,
+    /// Pixels that got more than one sample or a coverage blend.
+    pub aa_pixels: u64,
 }
 
 impl Counters {
@@ -71,6 +80,10 @@ impl Counters {
         self.near_hits += o.near_hits;
         self.other_outcomes += o.other_outcomes;
         self.nonfinite_pixels += o.nonfinite_pixels;
+        self.ao_points += o.ao_points;
+        self.ao_evals += o.ao_evals;
+        self.aa_samples += o.aa_samples;
+        self.aa_pixels += o.aa_pixels;
         self
     }
 

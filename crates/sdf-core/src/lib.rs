@@ -16,6 +16,9 @@
 //! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
 //! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
 //! | [`analytic`] | closed-form intersections the tests and the accuracy tool compare against |
+//! | [`domain`] | part 2: repetition, mirroring, folding, twist and bend of space |
+//! | [`occlusion`] | part 2: ambient occlusion along the normal (contact shadows) |
+//! | [`antialias`] | part 2: supersampling patterns, adaptive refinement, cone coverage |
 //!
 //! Conventions (after Inigo Quilez's catalogue and hg_sdf): `sd_*` are distance functions,
 //! centred at the origin, y up, each documented as **exact** (the true Euclidean distance) or
@@ -28,12 +31,15 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analytic;
+pub mod antialias;
 pub mod camera;
 pub mod counters;
+pub mod domain;
 pub mod lighting;
 pub mod march;
 pub mod noise;
 pub mod normals;
+pub mod occlusion;
 pub mod operators;
 pub mod post;
 pub mod primitives;

@@ -36,6 +36,8 @@ pub struct RenderPlan {
     pub bounces: u32,
     /// Whether fog is applied.
     pub fog: bool,
+    /// Ambient occlusion of the ambient term (`None`: no AO evaluations).
+    pub ambient_occlusion: Option<crate::occlusion::AmbientOcclusion>,
 }
 
 impl RenderPlan {
@@ -77,6 +79,7 @@ impl RenderPlan {
             reflective,
             bounces,
             fog: e.fog.is_some(),
+            ambient_occlusion: e.ambient_occlusion.filter(|_| e.shading.uses_lights()),
         }
     }
 
@@ -164,6 +167,9 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         }
         let specular = RenderPlan::bit(self.plan.specular, self.material_index(id));
         let mut sum = e.ambient * m.albedo;
+        if let Some(ao) = &self.plan.ambient_occlusion {
+            sum *= crate::occlusion::ambient_occlusion_counted(&self.scene.sdf, p, n, ao, c);
+        }
         for (i, light) in self.scene.lights.iter().enumerate().take(self.plan.lights) {
             let inc = light.incident(p);
             if n.dot(inc.dir) <= 0.0 {

@@ -149,6 +149,8 @@ pub struct Effects {
     pub sky: Sky,
     /// Step budget of each soft-shadow march (a quality knob).
     pub shadow_steps: u32,
+    /// Ambient occlusion of the ambient term, if asked for (`None`: no AO work at all).
+    pub ambient_occlusion: Option<crate::occlusion::AmbientOcclusion>,
 }
 
 impl Default for Effects {
@@ -163,6 +165,7 @@ impl Default for Effects {
             gamma: 2.2,
             sky: Sky::default(),
             shadow_steps: 64,
+            ambient_occlusion: None,
         }
     }
 }

@@ -78,6 +78,9 @@ impl<S> Scene<S> {
         if !(e.gamma > 0.0 && e.gamma.is_finite()) {
             return Err(format!("gamma must be positive, got {}", e.gamma));
         }
+        if let Some(ao) = &e.ambient_occlusion {
+            ao.validate()?;
+        }
         if !(e.ambient.is_finite() && e.ambient.min_element() >= 0.0) {
             return Err("ambient must be finite and non-negative".into());
         }

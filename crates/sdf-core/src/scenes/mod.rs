@@ -8,15 +8,21 @@ use glam::Vec3;
 use crate::primitives::{sd_box, sd_cylinder, sd_plane, sd_sphere, sd_torus};
 use crate::sdf::{Sample, Sdf};
 
+mod antialias;
 mod basic_objects;
 mod booleans;
+mod domain;
 mod mirror_room;
+mod occlusion;
 mod pbr_playground;
 mod terrain;
 
+pub use antialias::AntialiasScene;
 pub use basic_objects::BasicObjects;
 pub use booleans::BooleansScene;
+pub use domain::{DomainMode, DomainScene};
 pub use mirror_room::MirrorRoom;
+pub use occlusion::OcclusionScene;
 pub use pbr_playground::PbrPlayground;
 pub use terrain::TerrainScene;
 
@@ -46,11 +52,17 @@ pub enum NamedScene {
     /// Chapter 7's fbm landscape (7 octaves) with its lake: a Lipschitz bound, not an exact
     /// distance.
     Terrain,
+    /// Chapter 8's [`DomainScene`] (the twisted column, Lipschitz-corrected).
+    Domain,
+    /// Chapter 9's [`OcclusionScene`].
+    Occlusion,
+    /// Chapter 10's [`AntialiasScene`].
+    Antialias,
 }
 
 impl NamedScene {
     /// All named scenes, in the order `--help` lists them.
-    pub const ALL: [NamedScene; 11] = [
+    pub const ALL: [NamedScene; 14] = [
         NamedScene::Sphere,
         NamedScene::Plane,
         NamedScene::Box,
@@ -62,6 +74,9 @@ impl NamedScene {
         NamedScene::MirrorRoom,
         NamedScene::Booleans,
         NamedScene::Terrain,
+        NamedScene::Domain,
+        NamedScene::Occlusion,
+        NamedScene::Antialias,
     ];
 
     /// The name used on the command line.
@@ -79,6 +94,9 @@ impl NamedScene {
             NamedScene::MirrorRoom => "mirror-room",
             NamedScene::Booleans => "booleans",
             NamedScene::Terrain => "terrain",
+            NamedScene::Domain => "domain",
+            NamedScene::Occlusion => "occlusion",
+            NamedScene::Antialias => "antialias",
         }
     }
 
@@ -110,6 +128,9 @@ impl Sdf for NamedScene {
             NamedScene::Terrain => {
                 TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES).distance(p)
             }
+            NamedScene::Domain => domain_default().distance(p),
+            NamedScene::Occlusion => OcclusionScene.distance(p),
+            NamedScene::Antialias => AntialiasScene.distance(p),
         }
     }
 
@@ -123,7 +144,16 @@ impl Sdf for NamedScene {
             NamedScene::Terrain => {
                 TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES).sample(p)
             }
+            NamedScene::Domain => domain_default().sample(p),
+            NamedScene::Occlusion => OcclusionScene.sample(p),
+            NamedScene::Antialias => AntialiasScene.sample(p),
             _ => Sample::new(self.distance(p), 0),
         }
     }
+}
+
+/// Chapter 8's default scene, its Lipschitz constant measured once.
+fn domain_default() -> &'static DomainScene {
+    static SCENE: std::sync::OnceLock<DomainScene> = std::sync::OnceLock::new();
+    SCENE.get_or_init(DomainScene::default)
 }
