@@ -1,0 +1,80 @@
+//! `ch08-domain` as a user runs it: bad flags are clear errors; --png and --stats work; the
+//! Lipschitz correction costs steps.
+
+use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+
+const BIN: &str = env!("CARGO_BIN_EXE_ch08-domain");
+
+fn small(flags: &[&str]) -> serde_json::Value {
+    stats(
+        BIN,
+        &[&["--width", "160", "--height", "90"], flags].concat(),
+    )
+}
+
+#[test]
+fn every_operator_renders_finite_frames() {
+    for mode in [
+        "repeat",
+        "repeat-limited",
+        "mirror",
+        "fold",
+        "polar",
+        "twist",
+        "bend",
+    ] {
+        let s = small(&["--mode", mode]);
+        assert_eq!(counter(&s, "nonfinite_pixels"), 0, "{mode}");
+        assert_eq!(counter(&s, "reflection_rays"), 0, "{mode}");
+        assert_eq!(counter(&s, "ao_evals"), 0, "{mode}");
+        assert!(counter(&s, "hits") > 0, "{mode}");
+    }
+}
+
+#[test]
+fn the_correction_costs_steps() {
+    let corrected = small(&["--mode", "twist"]);
+    let raw = small(&["--mode", "twist", "--uncorrected"]);
+    assert!(
+        counter(&corrected, "sdf_evals") > counter(&raw, "sdf_evals"),
+        "{corrected} {raw}"
+    );
+}
+
+#[test]
+fn png_is_written() {
+    let png = temp_path("ch08.png");
+    let out = run(
+        BIN,
+        &[
+            "--png",
+            png.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "36",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 36));
+    let _ = std::fs::remove_file(&png);
+}
+
+#[test]
+fn bad_flags_are_clear_errors() {
+    assert_clear_errors(
+        BIN,
+        &[
+            &["--mode", "warp"],
+            &["--strength", "-1"],
+            &["--strength", "9"],
+            &["--strength", "nan"],
+            &["--width", "0"],
+        ],
+    );
+}

@@ -1,0 +1,72 @@
+//! `ch09-occlusion` as a user runs it: bad flags are clear errors; --png and --stats work;
+//! without AO there is no AO work, with it exactly `samples` evaluations per AO point.
+
+use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+
+const BIN: &str = env!("CARGO_BIN_EXE_ch09-occlusion");
+
+fn small(flags: &[&str]) -> serde_json::Value {
+    stats(
+        BIN,
+        &[&["--width", "160", "--height", "90"], flags].concat(),
+    )
+}
+
+#[test]
+fn stats_show_the_ao_work() {
+    let off = small(&["--no-ao"]);
+    assert_eq!(counter(&off, "ao_points"), 0);
+    assert_eq!(counter(&off, "ao_evals"), 0);
+    for samples in ["1", "5", "16"] {
+        let on = small(&["--samples", samples]);
+        let n: u64 = samples.parse().unwrap();
+        assert_eq!(counter(&on, "ao_evals"), n * counter(&on, "ao_points"));
+        assert_eq!(
+            counter(&on, "sdf_evals"),
+            counter(&off, "sdf_evals") + counter(&on, "ao_evals")
+        );
+        assert_eq!(counter(&on, "nonfinite_pixels"), 0);
+    }
+    let only = small(&["--ao-only"]);
+    assert_eq!(counter(&only, "ao_points"), counter(&only, "hits"));
+}
+
+#[test]
+fn png_is_written() {
+    let png = temp_path("ch09.png");
+    let out = run(
+        BIN,
+        &[
+            "--png",
+            png.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "36",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 36));
+    let _ = std::fs::remove_file(&png);
+}
+
+#[test]
+fn bad_flags_are_clear_errors() {
+    assert_clear_errors(
+        BIN,
+        &[
+            &["--samples", "0"],
+            &["--samples", "65"],
+            &["--samples", "x"],
+            &["--step", "0"],
+            &["--step", "-0.1"],
+            &["--strength", "-1"],
+            &["--strength", "nan"],
+        ],
+    );
+}
