@@ -11,7 +11,8 @@
 //! - **Adaptive supersampling** ([`adaptive_mask`], [`Refine`]): one ray per pixel first, then
 //!   extra samples only in pixels whose colour differs from a neighbour's by more than a
 //!   threshold. Flat regions keep their single sample.
-//! - **Cone coverage** ([`ConeShader`]): treat the ray as a cone of radius `t · pixel_angle`.
+//! - **Cone coverage** ([`ConeShader`]): treat the ray as a cone of radius
+//!   `t · pixel_angle / 2` (half the pixel's footprint at `t`).
 //!   Where the march passes a surface closer than the cone's radius and moves on (a
 //!   silhouette), that surface covers part of the pixel: `coverage = clamp(0.5 - 0.5 d / r, 0, 1)`
 //!   with `d` the closest approach and `r` the cone radius there; the pixel blends that
@@ -345,12 +346,13 @@ pub struct PassBy {
     pub t: f32,
     /// Distance there.
     pub d: f32,
-    /// Cone radius there, `t · pixel_angle`.
+    /// Cone radius there, `t · pixel_angle / 2` (half the pixel's footprint).
     pub radius: f32,
 }
 
-/// Tracks the ratio `d / (t · pixel_angle)` along a march and records the first local minimum
-/// below 1 that the march leaves again.
+/// Tracks the ratio `d / r` of distance to cone radius `r = t · pixel_angle / 2` (half the
+/// pixel's footprint) along a march and records the first local minimum below 1 that the
+/// march leaves again.
 #[derive(Clone, Copy, Debug)]
 pub struct PassByTracker {
     /// The pixel angle.
@@ -377,7 +379,7 @@ impl PassByTracker {
         if self.found.is_some() || !(t > 0.0) {
             return;
         }
-        let radius = t * self.pixel_angle;
+        let radius = 0.5 * t * self.pixel_angle;
         let ratio = d / radius;
         if ratio < self.best.0 {
             self.best = (ratio, t, d);
@@ -386,7 +388,7 @@ impl PassByTracker {
             self.found = Some(PassBy {
                 t,
                 d,
-                radius: t * self.pixel_angle,
+                radius: 0.5 * t * self.pixel_angle,
             });
         }
     }
@@ -625,12 +627,12 @@ mod tests {
         }
         assert_eq!(t.found, None);
         let mut t = PassByTracker::new(0.01);
-        // Past an edge: d dips to 0.02 at t = 4 (cone radius 0.04), then grows.
-        for (tt, d) in [(0.0, 3.0), (3.0, 1.0), (4.0, 0.02), (4.02, 0.5), (4.5, 2.0)] {
+        // Past an edge: d dips to 0.01 at t = 4 (cone radius 4 · 0.01 / 2 = 0.02), then grows.
+        for (tt, d) in [(0.0, 3.0), (3.0, 1.0), (4.0, 0.01), (4.02, 0.5), (4.5, 2.0)] {
             t.observe(tt, d);
         }
         let p = t.found.unwrap();
-        assert_eq!((p.t, p.d), (4.0, 0.02));
-        assert!((p.radius - 0.04).abs() < 1e-6);
+        assert_eq!((p.t, p.d), (4.0, 0.01));
+        assert!((p.radius - 0.02).abs() < 1e-6);
     }
 }

@@ -6,17 +6,18 @@
 //!
 //! | operator | what it does | distance | Lipschitz constant of `sd ∘ op` |
 //! | --- | --- | --- | --- |
-//! | [`op_repeat`] | infinite grid of copies | bound (exact if the shape fits in half a cell) | 1 |
-//! | [`op_repeat_limited`] | copies in cells `-limit..=limit` only | bound, same condition | 1 |
+//! | [`op_repeat`] | infinite grid of copies | exact for a shape centred in its cell and symmetric (a sphere), so that a point's own cell holds the nearest copy; otherwise neither (it jumps at cell borders) | 1 within a cell |
+//! | [`op_repeat_limited`] | copies in cells `-limit..=limit` only | same condition | 1 within a cell |
 //! | [`op_mirror`] | `abs` per axis: the shape and its mirror images | bound (exact if the shape lies in the positive half) | 1 |
 //! | [`op_plane_fold`] | reflect the negative side of a plane onto the positive | bound, same condition | 1 |
 //! | [`op_fold_tetra`] | three plane folds: tetrahedral kaleidoscope | bound | 1 |
-//! | [`op_polar`] | `n` copies around the y axis (hg_sdf `pModPolar`) | bound (exact within the wedge) | 1 |
+//! | [`op_polar`] | `n` copies around the y axis (hg_sdf `pModPolar`) | exact for shapes inside the wedge and symmetric about its bisector; otherwise it jumps at the wedge borders | 1 within a wedge |
 //! | [`dom_twist`] | rotate each slice by `k · y` | **not** a distance | up to [`twist_lipschitz_bound`] |
 //! | [`dom_bend`] | rotate by `k · x` in the xy plane (iq's cheap bend) | **not** a distance | up to [`bend_lipschitz_bound`] |
 //!
 //! The first six are isometries piece by piece (translations, reflections, rotations): they
-//! keep `|∇ sd| <= 1`, so the march stays safe. Twist and bend stretch space: the gradient of
+//! keep `|∇ sd| <= 1` within each piece, so the march stays safe when the pieces meet
+//! continuously (the conditions in the table; `tests` checks them by sampling). Twist and bend stretch space: the gradient of
 //! `sd ∘ op` can reach the largest stretch of the transform's Jacobian, and a march that steps
 //! the full distance can then jump through a surface. Divide the distance by the field's
 //! Lipschitz constant `L` (measured with [`estimate_lipschitz`] over the region where the
@@ -59,8 +60,9 @@ pub fn op_fold_tetra(p: Vec3) -> Vec3 {
 }
 
 /// Polar repetition around the y axis (hg_sdf `pModPolar`): `n` copies of the wedge around
-/// `+x`, the point rotated into it. Distance: a bound (exact for shapes inside the wedge);
-/// 1-Lipschitz. `n = 0` leaves `p` unchanged.
+/// `+x`, the point rotated into it. Distance: exact for shapes inside the wedge and symmetric
+/// about its bisector (else it jumps at the wedge borders); 1-Lipschitz within a wedge.
+/// `n = 0` leaves `p` unchanged.
 #[inline]
 #[must_use]
 pub fn op_polar(p: Vec3, n: u32) -> Vec3 {
@@ -248,13 +250,29 @@ mod tests {
                 "fold",
                 estimate_lipschitz(|p| b(op_fold_tetra(p)), lo, hi, 4000, 2, all),
             ),
+            // Polar repetition is continuous only for shapes inside the wedge (±30° here).
             (
                 "polar",
-                estimate_lipschitz(|p| b(op_polar(p, 6)), lo, hi, 4000, 3, all),
+                estimate_lipschitz(
+                    |p| sd_box(op_polar(p, 6) - Vec3::X * 1.5, Vec3::new(0.2, 0.5, 0.2)),
+                    lo,
+                    hi,
+                    4000,
+                    3,
+                    all,
+                ),
             ),
             (
                 "repeat",
-                estimate_lipschitz(|p| b(op_repeat(p, Vec3::splat(2.5))), lo, hi, 4000, 4, all),
+                // Centred in its cell: every point's own cell holds the nearest copy.
+                estimate_lipschitz(
+                    |p| sd_sphere(op_repeat(p, Vec3::splat(2.5)), 0.8),
+                    lo,
+                    hi,
+                    4000,
+                    4,
+                    all,
+                ),
             ),
         ] {
             assert!(l <= 1.0 + 1e-2, "{name}: {l}");

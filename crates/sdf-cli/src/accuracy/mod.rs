@@ -17,8 +17,10 @@
 //! `pixel_radius = (2 / height) / zoom · 0.5`, the half-angle of one pixel (1e-6 floor);
 //! it is not swept over epsilon.
 
+mod antialias;
 mod measure;
 mod normals;
+mod occlusion;
 mod plots;
 mod scenes;
 mod terrain;
@@ -59,6 +61,79 @@ pub struct AccuracyArgs {
     /// Renders timed per combination; the median is reported (default 3; 1 with --quick).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1000))]
     repeats: Option<u32>,
+    /// Comma-separated sweeps: march (methods x epsilons over --scenes), occlusion (AO sample
+    /// count 1..=16, chapter 9), antialias (AA methods vs 16x16 supersampling, chapter 10, at
+    /// half the width and height). Default: all three; with --quick, march only.
+    #[arg(long, value_delimiter = ',')]
+    sweeps: Vec<String>,
+}
+
+/// Which sweeps `sdf accuracy` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sweeps {
+    /// March methods and epsilons over the scenes.
+    pub march: bool,
+    /// Ambient-occlusion sample count.
+    pub occlusion: bool,
+    /// Anti-aliasing methods.
+    pub antialias: bool,
+}
+
+impl Sweeps {
+    /// The sweeps named in `names` (all three when empty; march only with `quick`).
+    pub fn parse(names: &[String], quick: bool) -> Result<Sweeps, String> {
+        if names.is_empty() {
+            return Ok(Sweeps {
+                march: true,
+                occlusion: !quick,
+                antialias: !quick,
+            });
+        }
+        let mut s = Sweeps {
+            march: false,
+            occlusion: false,
+            antialias: false,
+        };
+        for n in names {
+            match n.trim() {
+                "march" => s.march = true,
+                "occlusion" => s.occlusion = true,
+                "antialias" => s.antialias = true,
+                other => {
+                    return Err(format!(
+                        "unknown sweep `{other}`; known sweeps: march, occlusion, antialias"
+                    ))
+                }
+            }
+        }
+        Ok(s)
+    }
+}
+
+/// Run the part 2 sweeps `sweeps` asks for (occlusion, antialias) into `args.out`.
+fn run_part2(args: &AccuracyArgs, sweeps: Sweeps) -> Result<(), String> {
+    let width = args.width.unwrap_or(if args.quick { 160 } else { 320 });
+    let height = args.height.unwrap_or(if args.quick { 90 } else { 180 });
+    let repeats = args.repeats.unwrap_or(if args.quick { 1 } else { 3 });
+    if sweeps.occlusion || sweeps.antialias {
+        prepare_out(&args.out)?;
+    }
+    if sweeps.occlusion {
+        print!("{}", occlusion::run(&args.out, width, height, repeats)?);
+        println!(
+            "wrote occlusion.csv, occlusion.md and 2 plots to {}",
+            args.out.display()
+        );
+    }
+    if sweeps.antialias {
+        let (w, h) = ((width / 2).max(1), (height / 2).max(1));
+        print!("{}", antialias::run(&args.out, w, h, repeats)?);
+        println!(
+            "wrote antialias.csv, antialias.md and 2 plots to {}",
+            args.out.display()
+        );
+    }
+    Ok(())
 }
 
 /// One measured combination.
@@ -80,6 +155,10 @@ pub struct Row {
 
 /// Run `sdf accuracy`.
 pub fn run(args: &AccuracyArgs) -> Result<(), String> {
+    let sweeps = Sweeps::parse(&args.sweeps, args.quick)?;
+    if !sweeps.march {
+        return run_part2(args, sweeps);
+    }
     let scenes: Vec<AccScene> = if args.scenes.is_empty() {
         if args.quick {
             AccScene::QUICK.to_vec()
@@ -173,7 +252,7 @@ pub fn run(args: &AccuracyArgs) -> Result<(), String> {
         args.out.display(),
         plots
     );
-    Ok(())
+    run_part2(args, sweeps)
 }
 
 /// Create the output folder, failing clearly when it cannot be written.

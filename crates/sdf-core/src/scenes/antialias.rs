@@ -2,10 +2,10 @@
 //! bright sky, where one ray per pixel shows stairs: a fence of thin bars, a box turned 30°,
 //! a torus, a sphere and a slanted pole.
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use crate::camera::{Camera, OrbitCamera};
-use crate::domain::{op_repeat_limited, rotate2};
+use crate::domain::op_repeat_limited;
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::primitives::{sd_box, sd_capsule, sd_plane, sd_sphere, sd_torus};
@@ -112,8 +112,10 @@ impl Sdf for AntialiasScene {
         ));
         // A box turned 30° about y.
         let q = p - Vec3::new(-1.5, 0.6, 0.4);
-        let xz = rotate2(Vec2::new(q.x, q.z), 0.5236);
-        let r = Vec3::new(xz.x, q.y, xz.y);
+        // cos and sin of 30°, constant: no trigonometry per evaluation.
+        const C: f32 = 0.866_025_4;
+        const S: f32 = 0.5;
+        let r = Vec3::new(C * q.x - S * q.z, q.y, S * q.x + C * q.z);
         s = s.union(Sample::new(sd_box(r, Vec3::splat(0.6)), Self::BOX));
         // A torus standing upright.
         let t = p - Vec3::new(0.6, 0.95, 0.6);
