@@ -12,7 +12,7 @@ use serde::Serialize;
 #[derive(Args, Debug)]
 pub struct TraceArgs {
     /// Scene to trace: sphere, plane, box, cylinder, torus, basic-objects, lighting, shadows,
-    /// mirror-room, booleans, terrain.
+    /// mirror-room, booleans, terrain, domain, occlusion, antialias.
     #[arg(long)]
     scene: String,
     /// Ray origin as X,Y,Z.
