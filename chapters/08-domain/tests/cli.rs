@@ -78,3 +78,27 @@ fn bad_flags_are_clear_errors() {
         ],
     );
 }
+
+#[test]
+fn the_window_shows_the_l_key_change_in_its_title() {
+    use sdf_tests::xwindow::{display_available, AppWindow};
+    use std::time::Duration;
+    if !display_available() {
+        return;
+    }
+    let w = AppWindow::open(
+        std::path::Path::new(BIN),
+        &["--paused", "--width", "160", "--height", "90"],
+        "ch08-domain",
+    );
+    w.press("l");
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(
+        w.title().contains("uncorrected"),
+        "title after L: {}",
+        w.title()
+    );
+    w.press("Escape");
+    let (status, err) = w.wait_exit(Duration::from_secs(10));
+    assert!(status.success(), "{status}: {err}");
+}

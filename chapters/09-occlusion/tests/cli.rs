@@ -70,3 +70,23 @@ fn bad_flags_are_clear_errors() {
         ],
     );
 }
+
+#[test]
+fn the_window_shows_the_a_key_change_in_its_title() {
+    use sdf_tests::xwindow::{display_available, AppWindow};
+    use std::time::Duration;
+    if !display_available() {
+        return;
+    }
+    let w = AppWindow::open(
+        std::path::Path::new(BIN),
+        &["--paused", "--width", "160", "--height", "90"],
+        "ch09-occlusion",
+    );
+    w.press("a");
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(w.title().contains("AO off"), "title after A: {}", w.title());
+    w.press("Escape");
+    let (status, err) = w.wait_exit(Duration::from_secs(10));
+    assert!(status.success(), "{status}: {err}");
+}
