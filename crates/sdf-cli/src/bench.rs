@@ -12,7 +12,7 @@ use serde::Serialize;
 
 /// Every chapter `sdf bench` knows, in order, and `basic-objects`: the target
 /// scene (chapter 4's basic objects, Blinn-Phong, one point light with a hard shadow).
-pub const CHAPTERS: [&str; 8] = [
+pub const CHAPTERS: [&str; 11] = [
     "ch01-2d",
     "ch02-3d",
     "basic-objects",
@@ -21,6 +21,9 @@ pub const CHAPTERS: [&str; 8] = [
     "ch05-reflections",
     "ch06-booleans",
     "ch07-terrain",
+    "ch08-domain",
+    "ch09-occlusion",
+    "ch10-antialiasing",
 ];
 
 /// Flags of `sdf bench`.
@@ -28,7 +31,7 @@ pub const CHAPTERS: [&str; 8] = [
 pub struct BenchArgs {
     /// Chapters to measure (default: all): ch01-2d, ch02-3d, basic-objects (chapter 4 with
     /// hard shadows), ch03-lighting, ch04-shadows, ch05-reflections, ch06-booleans,
-    /// ch07-terrain.
+    /// ch07-terrain, ch08-domain, ch09-occlusion, ch10-antialiasing.
     scenes: Vec<String>,
     /// Frames to time per chapter (after one warm-up frame).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -160,6 +163,9 @@ fn bench_named(name: &str, args: &BenchArgs) -> Result<BenchRow, String> {
         "ch05-reflections" => chapter!(ch05_reflections, Demo),
         "ch06-booleans" => chapter!(ch06_booleans, Demo),
         "ch07-terrain" => chapter!(ch07_terrain, Demo),
+        "ch08-domain" => chapter!(ch08_domain, Demo),
+        "ch09-occlusion" => chapter!(ch09_occlusion, Demo),
+        "ch10-antialiasing" => chapter!(ch10_antialiasing, Demo),
         other => return Err(format!("unknown chapter `{other}`")),
     })
 }

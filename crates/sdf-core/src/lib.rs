@@ -18,6 +18,9 @@
 //! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
 //! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
 //! | [`analytic`] | closed-form intersections the tests and the accuracy tool compare against |
+//! | [`domain`] | part 2: repetition, mirroring, folding, twist and bend of space |
+//! | [`occlusion`] | part 2: ambient occlusion along the normal (contact shadows) |
+//! | [`antialias`] | part 2: supersampling patterns, adaptive refinement, cone coverage |
 //!
 //! Conventions (after Inigo Quilez's catalogue and hg_sdf): `sd_*` are distance functions,
 //! centred at the origin, y up, each documented as **exact** (the true Euclidean distance) or
@@ -31,12 +34,15 @@
 
 pub mod accel;
 pub mod analytic;
+pub mod antialias;
 pub mod camera;
 pub mod counters;
+pub mod domain;
 pub mod lighting;
 pub mod march;
 pub mod noise;
 pub mod normals;
+pub mod occlusion;
 pub mod operators;
 pub mod packet;
 pub mod post;

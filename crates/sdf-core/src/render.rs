@@ -42,6 +42,8 @@ pub struct RenderPlan {
     pub bounces: u32,
     /// Whether fog is applied.
     pub fog: bool,
+    /// Ambient occlusion of the ambient term (`None`: no AO evaluations).
+    pub ambient_occlusion: Option<crate::occlusion::AmbientOcclusion>,
 }
 
 impl RenderPlan {
@@ -83,6 +85,7 @@ impl RenderPlan {
             reflective,
             bounces,
             fog: e.fog.is_some(),
+            ambient_occlusion: e.ambient_occlusion.filter(|_| e.shading.uses_lights()),
         }
     }
 
@@ -196,6 +199,9 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             }
         };
         let mut sum = terms.ambient;
+        if let Some(ao) = &self.plan.ambient_occlusion {
+            sum *= crate::occlusion::ambient_occlusion_counted(&self.scene.sdf, p, n, ao, c);
+        }
         for i in 0..self.plan.lights {
             if terms.lit & (1 << i) == 0 {
                 continue;
