@@ -50,6 +50,16 @@ pub struct FrameStats {
     pub sdf_evals_per_second: f64,
     /// Threads rayon rendered with.
     pub threads: usize,
+    /// Extra primary rays cast for depth of field.
+    pub dof_samples: u64,
+    /// Pixels above the bloom threshold.
+    pub bloom_pixels: u64,
+    /// Density samples along camera rays through a volume.
+    pub volume_steps: u64,
+    /// Density samples along light rays inside a volume.
+    pub volume_light_steps: u64,
+    /// Shading points with a procedural material.
+    pub procedural_shades: u64,
 }
 
 impl FrameStats {
@@ -88,6 +98,11 @@ impl FrameStats {
                 0.0
             },
             threads: rayon::current_num_threads(),
+            dof_samples: c.dof_samples,
+            bloom_pixels: c.bloom_pixels,
+            volume_steps: c.volume_steps,
+            volume_light_steps: c.volume_light_steps,
+            procedural_shades: c.procedural_shades,
         }
     }
 }

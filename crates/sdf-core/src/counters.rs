@@ -36,6 +36,16 @@ pub struct Counters {
     pub other_outcomes: u64,
     /// Pixels whose colour was NaN or infinite and was replaced (should stay 0).
     pub nonfinite_pixels: u64,
+    /// Extra primary rays cast for depth of field (lens samples beyond the first per pixel).
+    pub dof_samples: u64,
+    /// Pixels whose linear radiance was above the bloom threshold.
+    pub bloom_pixels: u64,
+    /// Density samples taken along camera rays through a volume.
+    pub volume_steps: u64,
+    /// Density samples taken along light rays toward the sun from inside a volume.
+    pub volume_light_steps: u64,
+    /// Shading points whose material was a procedural pattern.
+    pub procedural_shades: u64,
 }
 
 impl Counters {
@@ -71,6 +81,11 @@ impl Counters {
         self.near_hits += o.near_hits;
         self.other_outcomes += o.other_outcomes;
         self.nonfinite_pixels += o.nonfinite_pixels;
+        self.dof_samples += o.dof_samples;
+        self.bloom_pixels += o.bloom_pixels;
+        self.volume_steps += o.volume_steps;
+        self.volume_light_steps += o.volume_light_steps;
+        self.procedural_shades += o.procedural_shades;
         self
     }
 

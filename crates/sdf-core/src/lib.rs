@@ -28,7 +28,9 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analytic;
+pub mod bloom;
 pub mod camera;
+pub mod camera_effects;
 pub mod counters;
 pub mod lighting;
 pub mod march;
@@ -38,6 +40,7 @@ pub mod operators;
 pub mod post;
 pub mod primitives;
 pub mod primitives2d;
+pub mod procedural;
 pub mod ray;
 pub mod relaxed;
 pub mod render;
@@ -47,6 +50,7 @@ pub mod sdf;
 pub mod shading;
 pub mod shadows;
 pub mod terrain;
+pub mod volume;
 
 pub use camera::{Camera, CameraError, OrbitCamera};
 pub use counters::Counters;

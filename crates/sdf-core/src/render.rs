@@ -158,6 +158,18 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     #[inline]
     pub fn direct(&self, p: Vec3, n: Vec3, v: Vec3, id: u16, c: &mut Counters) -> Vec3 {
         let m: &Material = self.scene.material(id);
+        // A procedural material (chapter 13) replaces albedo, roughness, metallic and normal
+        // here; a plain one (`procedural: None`) takes this branch and nothing else.
+        let patterned;
+        let (m, n) = match m.procedural {
+            None => (m, n),
+            Some(kind) => {
+                c.procedural_shades += 1;
+                let s = kind.surface(p, n);
+                patterned = s.apply(m);
+                (&patterned, s.normal)
+            }
+        };
         let e = &self.scene.effects;
         if e.shading == ShadingModel::Flat {
             return m.albedo;

@@ -149,6 +149,12 @@ pub struct Effects {
     pub sky: Sky,
     /// Step budget of each soft-shadow march (a quality knob).
     pub shadow_steps: u32,
+    /// Thin-lens depth of field, if any (`crate::camera_effects`; drawn by chapter 11).
+    pub depth_of_field: Option<crate::camera_effects::DepthOfField>,
+    /// Bloom on the linear HDR image, if any (`crate::bloom`; drawn by chapter 11).
+    pub bloom: Option<crate::bloom::Bloom>,
+    /// A participating medium (clouds), if any (`crate::volume`; drawn by chapter 12).
+    pub volume: Option<crate::volume::Volume>,
 }
 
 impl Default for Effects {
@@ -163,6 +169,9 @@ impl Default for Effects {
             gamma: 2.2,
             sky: Sky::default(),
             shadow_steps: 64,
+            depth_of_field: None,
+            bloom: None,
+            volume: None,
         }
     }
 }
@@ -183,5 +192,21 @@ impl Effects {
             Some(strength) => vignette(encoded, uv01, strength),
             None => encoded,
         }
+    }
+}
+
+impl Effects {
+    /// Check the part-2 effects (depth of field, bloom, volume); the error names the field.
+    pub fn validate_part2(&self) -> Result<(), String> {
+        if let Some(d) = &self.depth_of_field {
+            d.validate()?;
+        }
+        if let Some(b) = &self.bloom {
+            b.validate()?;
+        }
+        if let Some(v) = &self.volume {
+            v.validate()?;
+        }
+        Ok(())
     }
 }

@@ -17,6 +17,9 @@ pub struct Material {
     pub metallic: f32,
     /// Mirror reflectivity in `[0, 1]`; zero means no reflection ray is ever cast for it.
     pub reflectivity: f32,
+    /// A procedural pattern that replaces albedo, roughness, metallic and the normal per
+    /// shading point (`crate::procedural`); `None` is the plain material.
+    pub procedural: Option<crate::procedural::Procedural>,
 }
 
 impl Material {
@@ -30,6 +33,7 @@ impl Material {
             roughness: 0.9,
             metallic: 0.0,
             reflectivity: 0.0,
+            procedural: None,
         }
     }
 
@@ -43,6 +47,7 @@ impl Material {
             roughness: 0.35,
             metallic: 0.0,
             reflectivity: 0.0,
+            procedural: None,
         }
     }
 
@@ -58,6 +63,13 @@ impl Material {
     #[must_use]
     pub const fn with_reflectivity(mut self, reflectivity: f32) -> Material {
         self.reflectivity = reflectivity;
+        self
+    }
+
+    /// This material with the procedural pattern `p`.
+    #[must_use]
+    pub const fn with_procedural(mut self, p: crate::procedural::Procedural) -> Material {
+        self.procedural = Some(p);
         self
     }
 
@@ -90,6 +102,9 @@ impl Material {
             if !unit(v) {
                 return Err(format!("material {i}: {name} must be in [0, 1], got {v}"));
             }
+        }
+        if let Some(p) = &self.procedural {
+            p.validate().map_err(|e| format!("material {i}: {e}"))?;
         }
         Ok(())
     }

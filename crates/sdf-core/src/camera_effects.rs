@@ -1,0 +1,311 @@
+//! Depth of field with a thin lens (outlook "Teil 2": *Tiefenunschärfe / Depth-of-field*).
+//!
+//! A pinhole camera sees everything sharp. A real lens of radius `a` focused at distance `f`
+//! sees only the plane `forward · (x − eye) = f` sharp: every ray through the pixel's point on
+//! that plane, from anywhere on the lens disk, lands on the same pixel. A point at depth `z`
+//! is smeared into a disk (the circle of confusion) of radius `a · |z − f| / z` on the image
+//! plane (in units of the lens radius at `z`).
+//!
+//! ```text
+//! d        = normalize(forward · zoom + uv.x · right + uv.y · up)      the pinhole ray
+//! P_focus  = eye + d · f / (d · forward)                              on the focus plane
+//! origin   = eye + a · (s.x · right + s.y · up)                       s on the unit disk
+//! dir      = normalize(P_focus − origin)
+//! ```
+//!
+//! The lens samples `s` are a Vogel (golden-angle) spiral, `r = sqrt((i + ½) / N)`,
+//! `θ = i · 137.5°`: N points spread evenly over the disk, the same every frame so PNGs are
+//! deterministic. Each pixel rotates the spiral by a hashed angle of its coordinates, so the
+//! few samples do not print N ghost copies of the scene but a fine, fixed grain.
+
+use glam::{Vec2, Vec3};
+
+use crate::camera::Camera;
+use crate::ray::Ray;
+
+/// The golden angle `π (3 − √5)` in radians (about 137.5°).
+pub const GOLDEN_ANGLE: f32 = 2.399_963_3;
+
+/// Most lens samples per pixel accepted.
+pub const MAX_DOF_SAMPLES: u32 = 256;
+
+/// A thin lens: aperture radius, focus distance, and lens samples per pixel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthOfField {
+    /// Lens radius in world units; 0 is a pinhole (one ray per pixel, no extra work).
+    pub aperture: f32,
+    /// Distance along `forward` of the plane that is in focus.
+    pub focus_distance: f32,
+    /// Rays per pixel on the lens disk, `1..=MAX_DOF_SAMPLES`.
+    pub samples: u32,
+}
+
+impl DepthOfField {
+    /// Check every field; the error names it.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.aperture >= 0.0 && self.aperture.is_finite()) {
+            return Err(format!(
+                "depth of field: aperture must be finite and >= 0, got {}",
+                self.aperture
+            ));
+        }
+        if !(self.focus_distance > 0.0 && self.focus_distance.is_finite()) {
+            return Err(format!(
+                "depth of field: focus distance must be positive, got {}",
+                self.focus_distance
+            ));
+        }
+        if !(1..=MAX_DOF_SAMPLES).contains(&self.samples) {
+            return Err(format!(
+                "depth of field: samples must be in 1..={MAX_DOF_SAMPLES}, got {}",
+                self.samples
+            ));
+        }
+        Ok(())
+    }
+
+    /// Rays actually cast per pixel: `samples`, or 1 for a pinhole (aperture 0).
+    #[inline]
+    #[must_use]
+    pub fn rays_per_pixel(&self) -> u32 {
+        if self.aperture > 0.0 {
+            self.samples.max(1)
+        } else {
+            1
+        }
+    }
+}
+
+/// Point `i` of an `n`-point Vogel spiral on the unit disk, rotated by `rotation` radians.
+#[inline]
+#[must_use]
+pub fn vogel_disk(i: u32, n: u32, rotation: f32) -> Vec2 {
+    let n = n.max(1) as f32;
+    let r = ((i as f32 + 0.5) / n).sqrt();
+    let (s, c) = (i as f32 * GOLDEN_ANGLE + rotation).sin_cos();
+    Vec2::new(r * c, r * s)
+}
+
+/// A deterministic rotation angle in `[0, 2π)` for pixel `(x, y)` (hash of the coordinates).
+#[inline]
+#[must_use]
+pub fn pixel_rotation(x: u32, y: u32) -> f32 {
+    let mut h = x.wrapping_mul(0x8da6_b343) ^ y.wrapping_mul(0xd816_3841);
+    h ^= h >> 15;
+    h = h.wrapping_mul(0x2c1b_3c6d);
+    h ^= h >> 12;
+    (h >> 8) as f32 * (std::f32::consts::TAU / 16_777_216.0)
+}
+
+/// The thin-lens ray through image-plane point `uv` from lens point `lens` (on the unit
+/// disk, scaled by `aperture`), focused at `focus_distance` along `camera.forward`. With
+/// `lens = 0` (or aperture 0) it is the pinhole ray `camera.ray(uv)` exactly.
+#[inline]
+#[must_use]
+pub fn thin_lens_ray(
+    camera: &Camera,
+    uv: Vec2,
+    lens: Vec2,
+    aperture: f32,
+    focus_distance: f32,
+) -> Ray {
+    let pinhole = camera.ray(uv);
+    let offset = aperture * (lens.x * camera.right + lens.y * camera.up);
+    if offset == Vec3::ZERO {
+        return pinhole;
+    }
+    // d · forward > 0 for every pixel (the image plane is in front of the eye).
+    let focus = pinhole.origin + pinhole.dir * (focus_distance / pinhole.dir.dot(camera.forward));
+    let origin = camera.eye + offset;
+    Ray {
+        origin,
+        dir: (focus - origin).normalize_or(pinhole.dir),
+    }
+}
+
+/// Ray `i` of pixel `(x, y)` in a `width × height` image under `dof`: the pinhole ray when
+/// `dof.rays_per_pixel() == 1`, else a thin-lens ray from the pixel's rotated Vogel spiral.
+#[inline]
+#[must_use]
+pub fn lens_ray(
+    camera: &Camera,
+    dof: &DepthOfField,
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    i: u32,
+) -> Ray {
+    let uv = Camera::pixel_uv(x as f32, y as f32, width, height);
+    let n = dof.rays_per_pixel();
+    if n == 1 {
+        return camera.ray(uv);
+    }
+    let lens = vogel_disk(i, n, pixel_rotation(x, y));
+    thin_lens_ray(camera, uv, lens, dof.aperture, dof.focus_distance)
+}
+
+/// Radius of the circle of confusion, in image-plane units (`uv` units at zoom `zoom`), of a
+/// point at depth `z` along `forward` for a lens of radius `aperture` focused at `focus`.
+#[inline]
+#[must_use]
+pub fn circle_of_confusion(aperture: f32, focus: f32, z: f32, zoom: f32) -> f32 {
+    aperture * zoom * (1.0 / z - 1.0 / focus).abs()
+}
+
+/// Linear radiance of pixel `(x, y)` seen through `dof` (the pinhole ray when `dof` is
+/// `None` or a pinhole): the mean over the lens rays of `shader.radiance`. Each ray past the
+/// first is counted in `c.dof_samples`.
+#[inline]
+pub fn pixel_radiance<S: crate::Sdf>(
+    shader: &crate::render::SceneShader<'_, S>,
+    dof: Option<&DepthOfField>,
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    c: &mut crate::Counters,
+) -> Vec3 {
+    let camera = shader.camera();
+    match dof {
+        Some(d) if d.rays_per_pixel() > 1 => {
+            let n = d.rays_per_pixel();
+            let mut sum = Vec3::ZERO;
+            for i in 0..n {
+                sum += shader.radiance(&lens_ray(camera, d, x, y, width, height, i), c);
+            }
+            c.dof_samples += u64::from(n - 1);
+            sum / n as f32
+        }
+        _ => shader.radiance(&camera.ray_for_pixel(x, y, width, height), c),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> Camera {
+        Camera::look_at(
+            Vec3::new(0.3, 1.5, -6.0),
+            Vec3::new(0.0, 0.5, 0.0),
+            Vec3::Y,
+            1.8,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn lens_centre_and_zero_aperture_give_the_pinhole_ray_exactly() {
+        let cam = camera();
+        for (x, y) in [(0, 0), (319, 179), (100, 37)] {
+            let uv = Camera::pixel_uv(x as f32, y as f32, 320, 180);
+            assert_eq!(thin_lens_ray(&cam, uv, Vec2::ZERO, 0.3, 4.0), cam.ray(uv));
+            assert_eq!(
+                thin_lens_ray(&cam, uv, Vec2::new(0.7, -0.2), 0.0, 4.0),
+                cam.ray(uv)
+            );
+            let dof = DepthOfField {
+                aperture: 0.0,
+                focus_distance: 4.0,
+                samples: 16,
+            };
+            assert_eq!(dof.rays_per_pixel(), 1);
+            assert_eq!(
+                lens_ray(&cam, &dof, x, y, 320, 180, 0),
+                cam.ray_for_pixel(x, y, 320, 180)
+            );
+        }
+    }
+
+    #[test]
+    fn every_lens_ray_of_a_pixel_meets_at_the_focus_plane() {
+        let cam = camera();
+        let f = 5.0;
+        let dof = DepthOfField {
+            aperture: 0.25,
+            focus_distance: f,
+            samples: 12,
+        };
+        let pin = cam.ray_for_pixel(200, 40, 320, 180);
+        let target = pin.at(f / pin.dir.dot(cam.forward));
+        for i in 0..12 {
+            let r = lens_ray(&cam, &dof, 200, 40, 320, 180, i);
+            assert!((r.dir.length() - 1.0).abs() < 1e-5);
+            let t = (target - r.origin).dot(r.dir);
+            assert!((r.at(t) - target).length() < 1e-4, "sample {i}");
+            assert!((r.origin - cam.eye).length() <= 0.25 + 1e-6);
+            // On the lens plane (perpendicular to forward).
+            assert!((r.origin - cam.eye).dot(cam.forward).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn the_vogel_spiral_fills_the_disk_evenly() {
+        let n = 64;
+        let pts: Vec<Vec2> = (0..n).map(|i| vogel_disk(i, n, 0.3)).collect();
+        assert!(pts.iter().all(|p| p.length() <= 1.0));
+        // Mean near the centre, and a quarter of the points inside radius 1/2 (area 1/4).
+        let mean = pts.iter().copied().sum::<Vec2>() / n as f32;
+        assert!(mean.length() < 0.05, "{mean}");
+        let inner = pts.iter().filter(|p| p.length() < 0.5).count();
+        assert_eq!(inner, 16);
+        // No two points closer than a fraction of the mean spacing.
+        let spacing = (std::f32::consts::PI / n as f32).sqrt();
+        for (i, a) in pts.iter().enumerate() {
+            for b in &pts[i + 1..] {
+                assert!((*a - *b).length() > 0.4 * spacing);
+            }
+        }
+    }
+
+    #[test]
+    fn circle_of_confusion_vanishes_at_the_focus_and_grows_away_from_it() {
+        assert_eq!(circle_of_confusion(0.2, 4.0, 4.0, 1.8), 0.0);
+        assert!(circle_of_confusion(0.2, 4.0, 8.0, 1.8) > circle_of_confusion(0.2, 4.0, 6.0, 1.8));
+        assert_eq!(circle_of_confusion(0.0, 4.0, 9.0, 1.8), 0.0);
+    }
+
+    #[test]
+    fn bad_settings_name_the_field() {
+        let ok = DepthOfField {
+            aperture: 0.1,
+            focus_distance: 3.0,
+            samples: 8,
+        };
+        assert!(ok.validate().is_ok());
+        for (bad, word) in [
+            (
+                DepthOfField {
+                    aperture: -0.1,
+                    ..ok
+                },
+                "aperture",
+            ),
+            (
+                DepthOfField {
+                    aperture: f32::NAN,
+                    ..ok
+                },
+                "aperture",
+            ),
+            (
+                DepthOfField {
+                    focus_distance: 0.0,
+                    ..ok
+                },
+                "focus",
+            ),
+            (DepthOfField { samples: 0, ..ok }, "samples"),
+            (
+                DepthOfField {
+                    samples: 1000,
+                    ..ok
+                },
+                "samples",
+            ),
+        ] {
+            assert!(bad.validate().unwrap_err().contains(word), "{bad:?}");
+        }
+    }
+}
