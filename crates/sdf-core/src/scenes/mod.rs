@@ -10,12 +10,18 @@ use crate::sdf::{Sample, Sdf};
 
 mod basic_objects;
 mod booleans;
+mod camera_effects;
+mod clouds;
+mod materials;
 mod mirror_room;
 mod pbr_playground;
 mod terrain;
 
 pub use basic_objects::BasicObjects;
 pub use booleans::BooleansScene;
+pub use camera_effects::CameraEffectsScene;
+pub use clouds::CloudsScene;
+pub use materials::MaterialsScene;
 pub use mirror_room::MirrorRoom;
 pub use pbr_playground::PbrPlayground;
 pub use terrain::TerrainScene;
@@ -46,11 +52,18 @@ pub enum NamedScene {
     /// Chapter 7's fbm landscape (7 octaves) with its lake: a Lipschitz bound, not an exact
     /// distance.
     Terrain,
+    /// Chapter 11's [`CameraEffectsScene`] (the solids; depth of field and bloom are not
+    /// part of the distance).
+    CameraEffects,
+    /// Chapter 12's [`CloudsScene`]: the solids only (the clouds are a density, not an SDF).
+    Clouds,
+    /// Chapter 13's [`MaterialsScene`].
+    Materials,
 }
 
 impl NamedScene {
     /// All named scenes, in the order `--help` lists them.
-    pub const ALL: [NamedScene; 11] = [
+    pub const ALL: [NamedScene; 14] = [
         NamedScene::Sphere,
         NamedScene::Plane,
         NamedScene::Box,
@@ -62,6 +75,9 @@ impl NamedScene {
         NamedScene::MirrorRoom,
         NamedScene::Booleans,
         NamedScene::Terrain,
+        NamedScene::CameraEffects,
+        NamedScene::Clouds,
+        NamedScene::Materials,
     ];
 
     /// The name used on the command line.
@@ -79,6 +95,9 @@ impl NamedScene {
             NamedScene::MirrorRoom => "mirror-room",
             NamedScene::Booleans => "booleans",
             NamedScene::Terrain => "terrain",
+            NamedScene::CameraEffects => "camera-effects",
+            NamedScene::Clouds => "clouds",
+            NamedScene::Materials => "materials",
         }
     }
 
@@ -110,6 +129,9 @@ impl Sdf for NamedScene {
             NamedScene::Terrain => {
                 TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES).distance(p)
             }
+            NamedScene::CameraEffects => CameraEffectsScene.distance(p),
+            NamedScene::Clouds => CloudsScene.distance(p),
+            NamedScene::Materials => MaterialsScene.distance(p),
         }
     }
 
@@ -123,6 +145,9 @@ impl Sdf for NamedScene {
             NamedScene::Terrain => {
                 TerrainScene::with_octaves(TerrainScene::DEFAULT_OCTAVES).sample(p)
             }
+            NamedScene::CameraEffects => CameraEffectsScene.sample(p),
+            NamedScene::Clouds => CloudsScene.sample(p),
+            NamedScene::Materials => MaterialsScene.sample(p),
             _ => Sample::new(self.distance(p), 0),
         }
     }

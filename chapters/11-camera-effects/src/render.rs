@@ -1,0 +1,84 @@
+//! The HDR frame: linear radiance per pixel (with depth of field), bloom, then display.
+
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+use sdf_app::frame::pack;
+use sdf_app::{render_scene, Counters, Frame};
+use sdf_core::bloom::BloomBuffers;
+use sdf_core::camera_effects::pixel_radiance;
+use sdf_core::render::SceneShader;
+use sdf_core::scene::Scene;
+use sdf_core::shading::heat_colour;
+use sdf_core::Sdf;
+
+/// The linear image and the bloom's scratch, kept across frames (no allocation per frame
+/// once the size is known).
+#[derive(Clone, Debug, Default)]
+pub struct HdrBuffers {
+    /// Linear radiance, row-major.
+    pub hdr: Vec<Vec3>,
+    /// The bloom's scratch images and kernel.
+    pub bloom: BloomBuffers,
+}
+
+/// Render `scene` into `frame` with the camera effects its `effects` ask for. Without depth
+/// of field and bloom this is [`render_scene`] itself (bit-identical, no HDR pass). Otherwise:
+/// every pixel's linear radiance (the mean of its lens rays) into `buf.hdr` on all cores,
+/// bloom over it, then the scene's display chain and packing. The heat map shows the primary
+/// steps per lens ray.
+pub fn render_effects<S: Sdf>(
+    frame: &mut Frame,
+    scene: &Scene<S>,
+    heat_map: bool,
+    buf: &mut HdrBuffers,
+) -> Counters {
+    let e = &scene.effects;
+    if e.depth_of_field.is_none() && e.bloom.is_none() {
+        return render_scene(frame, scene, heat_map);
+    }
+    let (w, h) = (frame.width, frame.height);
+    let shader = SceneShader::new(scene);
+    let dof = e.depth_of_field.as_ref();
+    let rays = dof.map_or(1, |d| d.rays_per_pixel()) as f32;
+    let budget = scene.march.max_steps.max(1) as f32 * rays;
+    buf.hdr.resize(w as usize * h as usize, Vec3::ZERO);
+    let mut counters = frame
+        .pixels
+        .par_chunks_mut(w as usize)
+        .zip(buf.hdr.par_chunks_mut(w as usize))
+        .enumerate()
+        .map(|(y, (px_row, hdr_row))| {
+            let mut c = Counters::default();
+            for (x, (px, out)) in px_row.iter_mut().zip(hdr_row.iter_mut()).enumerate() {
+                let before = c.primary_steps;
+                *out = pixel_radiance(&shader, dof, x as u32, y as u32, w, h, &mut c);
+                if heat_map {
+                    let f = (c.primary_steps - before) as f32 / budget;
+                    *px = pack(heat_colour(f), &mut c);
+                }
+            }
+            c
+        })
+        .reduce(Counters::default, Counters::merge);
+    if heat_map {
+        return counters;
+    }
+    if let Some(b) = &e.bloom {
+        counters.bloom_pixels += buf.bloom.apply(&mut buf.hdr, w, h, b);
+    }
+    let packed = frame
+        .pixels
+        .par_chunks_mut(w as usize)
+        .zip(buf.hdr.par_chunks(w as usize))
+        .enumerate()
+        .map(|(y, (px_row, hdr_row))| {
+            let mut c = Counters::default();
+            for (x, (px, linear)) in px_row.iter_mut().zip(hdr_row).enumerate() {
+                let uv01 = Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+                *px = pack(shader.display(*linear, uv01), &mut c);
+            }
+            c
+        })
+        .reduce(Counters::default, Counters::merge);
+    counters.merge(packed)
+}

@@ -1,0 +1,145 @@
+//! Chapter 11's scene (outlook "Teil 2": depth of field and bloom): a row of spheres that
+//! recedes from the camera over a floor, so each lies at another depth, and three small white
+//! "bulbs" whose broad highlight (linear radiance up to ~7) blooms.
+
+use glam::Vec3;
+
+use crate::bloom::Bloom;
+use crate::camera::{Camera, OrbitCamera};
+use crate::camera_effects::DepthOfField;
+use crate::march::MarchSettings;
+use crate::normals::NormalMethod;
+use crate::primitives::{sd_plane, sd_sphere};
+use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
+use crate::sdf::{MaterialId, Sample, Sdf};
+
+/// Spheres at rising depth, and bright bulbs.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CameraEffectsScene;
+
+impl CameraEffectsScene {
+    /// Material id of the floor.
+    pub const FLOOR: MaterialId = 1;
+    /// Material id of the bulbs (white, lit far above the display's white).
+    pub const BULB: MaterialId = 7;
+    /// Radius of the row's spheres.
+    pub const RADIUS: f32 = 0.5;
+    /// Centres of the row's spheres (material ids 2..=6, nearest first).
+    pub const SPHERES: [Vec3; 5] = [
+        Vec3::new(-1.1, 0.5, -1.0),
+        Vec3::new(-0.2, 0.5, 1.2),
+        Vec3::new(0.7, 0.5, 3.4),
+        Vec3::new(1.6, 0.5, 5.6),
+        Vec3::new(2.5, 0.5, 7.8),
+    ];
+    /// Radius of the bulbs.
+    pub const BULB_RADIUS: f32 = 0.14;
+    /// Centres of the bulbs: near, at the focus, far.
+    pub const BULBS: [Vec3; 3] = [
+        Vec3::new(0.35, 0.14, -1.6),
+        Vec3::new(0.9, 0.14, 1.0),
+        Vec3::new(-0.6, 0.14, 6.0),
+    ];
+    /// The eye of the default view.
+    pub const EYE: Vec3 = Vec3::new(0.0, 1.3, -4.5);
+    /// The point looked at.
+    pub const TARGET: Vec3 = Vec3::new(0.4, 0.5, 2.0);
+    /// Default focus distance: the second sphere's depth along the view.
+    pub const FOCUS: f32 = 5.7;
+    /// The default depth of field: a small lens, 6 rays per pixel.
+    pub const DOF: DepthOfField = DepthOfField {
+        aperture: 0.12,
+        focus_distance: Self::FOCUS,
+        samples: 6,
+    };
+    /// The default bloom.
+    pub const BLOOM: Bloom = Bloom {
+        threshold: 1.0,
+        radius: 0.02,
+        intensity: 0.7,
+    };
+
+    /// The default view.
+    #[must_use]
+    pub fn orbit() -> OrbitCamera {
+        OrbitCamera::from_eye(Self::EYE, Self::TARGET, 1.8)
+    }
+
+    /// Materials: 0 unused, the floor, five coloured spheres, the bulbs.
+    #[must_use]
+    pub fn materials() -> Vec<Material> {
+        vec![
+            Material::matte(Vec3::ONE),
+            Material::matte(Vec3::new(0.42, 0.40, 0.38)),
+            Material::glossy(Vec3::new(0.80, 0.15, 0.10), 60.0),
+            Material::glossy(Vec3::new(0.90, 0.60, 0.10), 60.0),
+            Material::glossy(Vec3::new(0.20, 0.60, 0.25), 60.0),
+            Material::glossy(Vec3::new(0.15, 0.35, 0.80), 60.0),
+            Material::glossy(Vec3::new(0.55, 0.20, 0.70), 60.0),
+            // A broad, very strong highlight: up to ~7 times the display's white.
+            Material {
+                specular: Vec3::splat(3.0),
+                ..Material::glossy(Vec3::ONE, 3.0)
+            },
+        ]
+    }
+
+    /// The scene with depth of field `dof` and bloom `bloom` (either may be `None`).
+    #[must_use]
+    pub fn scene(dof: Option<DepthOfField>, bloom: Option<Bloom>) -> Scene<CameraEffectsScene> {
+        let camera: Camera = Self::orbit().camera().expect("valid default orbit");
+        Scene {
+            sdf: CameraEffectsScene,
+            materials: Self::materials(),
+            lights: vec![
+                Light::directional(
+                    Vec3::new(-0.5, 0.9, -0.6),
+                    Vec3::new(1.0, 0.95, 0.85),
+                    2.2,
+                    Shadows::Hard,
+                ),
+                Light::directional(
+                    Vec3::new(0.7, 0.3, 0.2),
+                    Vec3::new(0.4, 0.5, 0.8),
+                    0.4,
+                    Shadows::None,
+                ),
+            ],
+            camera,
+            march: MarchSettings {
+                max_distance: 40.0,
+                ..MarchSettings::default()
+            },
+            normals: NormalMethod::Tetrahedron,
+            effects: Effects {
+                shading: ShadingModel::BlinnPhong,
+                ambient: Vec3::splat(0.05),
+                depth_of_field: dof,
+                bloom,
+                ..Effects::default()
+            },
+        }
+    }
+}
+
+impl Sdf for CameraEffectsScene {
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        self.sample(p).distance
+    }
+
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        let mut s = Sample::new(sd_plane(p, 0.0), Self::FLOOR);
+        for (i, c) in Self::SPHERES.iter().enumerate() {
+            s = s.union(Sample::new(
+                sd_sphere(p - *c, Self::RADIUS),
+                2 + i as MaterialId,
+            ));
+        }
+        for c in Self::BULBS {
+            s = s.union(Sample::new(sd_sphere(p - c, Self::BULB_RADIUS), Self::BULB));
+        }
+        s
+    }
+}

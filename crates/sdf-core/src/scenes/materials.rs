@@ -1,0 +1,136 @@
+//! Chapter 13's scene (outlook "Teil 2": better materials): five objects on a floor, each
+//! with a procedural material (wood, marble, brushed metal, plastic, leather), lit with
+//! Cook-Torrance by a key light that circles the scene.
+
+use glam::Vec3;
+
+use crate::camera::{Camera, OrbitCamera};
+use crate::march::MarchSettings;
+use crate::normals::NormalMethod;
+use crate::primitives::{sd_capped_cylinder, sd_plane, sd_round_box, sd_sphere, sd_torus};
+use crate::procedural::{Procedural, ProceduralKind};
+use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
+use crate::sdf::{MaterialId, Sample, Sdf};
+
+/// Five objects (ids 2..=6) on a floor (id 1).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MaterialsScene;
+
+impl MaterialsScene {
+    /// Material id of the floor (a plain material).
+    pub const FLOOR: MaterialId = 1;
+    /// Centres of the objects: sphere, rounded box, cylinder, torus, sphere.
+    pub const CENTRES: [Vec3; 5] = [
+        Vec3::new(-2.6, 0.7, 0.6),
+        Vec3::new(-1.1, 0.5, -0.3),
+        Vec3::new(0.4, 0.75, 0.7),
+        Vec3::new(1.8, 0.25, -0.4),
+        Vec3::new(3.0, 0.7, 0.8),
+    ];
+    /// Pattern scale per object.
+    const SCALES: [f32; 5] = [1.6, 1.8, 1.6, 2.0, 1.6];
+    /// Tint per object (plastic's colour).
+    const TINTS: [Vec3; 5] = [
+        Vec3::new(0.8, 0.2, 0.15),
+        Vec3::new(0.15, 0.5, 0.8),
+        Vec3::new(0.9, 0.75, 0.2),
+        Vec3::new(0.2, 0.7, 0.3),
+        Vec3::new(0.85, 0.85, 0.85),
+    ];
+
+    /// The default assignment of kinds to the five objects.
+    pub const KINDS: [ProceduralKind; 5] = ProceduralKind::ALL;
+
+    /// The default view.
+    #[must_use]
+    pub fn orbit() -> OrbitCamera {
+        OrbitCamera::from_eye(Vec3::new(0.2, 2.6, -5.6), Vec3::new(0.2, 0.5, 0.2), 1.7)
+    }
+
+    /// Materials for `kinds` on the five objects, bump on or off.
+    #[must_use]
+    pub fn materials(kinds: [ProceduralKind; 5], bump: bool) -> Vec<Material> {
+        let mut m = vec![
+            Material::matte(Vec3::ONE),
+            Material::matte(Vec3::new(0.45, 0.45, 0.47)).with_pbr(0.8, 0.0),
+        ];
+        for (i, kind) in kinds.into_iter().enumerate() {
+            let mut p = Procedural::new(kind, Self::CENTRES[i], Self::SCALES[i], Self::TINTS[i]);
+            if !bump {
+                p.bump = 0.0;
+            }
+            m.push(Material::matte(Self::TINTS[i]).with_procedural(p));
+        }
+        m
+    }
+
+    /// The key light at angle `light_angle` (radians) around the scene.
+    #[must_use]
+    pub fn key_light(light_angle: f32) -> Light {
+        let (s, c) = light_angle.sin_cos();
+        Light::point(
+            Vec3::new(-5.0 * c, 5.5, -5.0 * s),
+            Vec3::new(1.0, 0.96, 0.9),
+            4.0,
+            8.0,
+            Shadows::Improved { k: 10.0 },
+        )
+    }
+
+    /// The scene with `kinds` on the objects, bump mapping on or off, the key light at
+    /// `light_angle`.
+    #[must_use]
+    pub fn scene(
+        kinds: [ProceduralKind; 5],
+        bump: bool,
+        light_angle: f32,
+    ) -> Scene<MaterialsScene> {
+        let camera: Camera = Self::orbit().camera().expect("valid default orbit");
+        Scene {
+            sdf: MaterialsScene,
+            materials: Self::materials(kinds, bump),
+            lights: vec![
+                Self::key_light(light_angle),
+                Light::directional(
+                    Vec3::new(0.8, 0.5, -0.3),
+                    Vec3::new(0.6, 0.7, 1.0),
+                    0.6,
+                    Shadows::None,
+                ),
+            ],
+            camera,
+            march: MarchSettings {
+                max_distance: 40.0,
+                ..MarchSettings::default()
+            },
+            normals: NormalMethod::Tetrahedron,
+            effects: Effects {
+                shading: ShadingModel::Pbr,
+                ambient: Vec3::splat(0.04),
+                vignette: Some(0.2),
+                ..Effects::default()
+            },
+        }
+    }
+}
+
+impl Sdf for MaterialsScene {
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        self.sample(p).distance
+    }
+
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        let c = Self::CENTRES;
+        Sample::new(sd_plane(p, 0.0), Self::FLOOR)
+            .union(Sample::new(sd_sphere(p - c[0], 0.7), 2))
+            .union(Sample::new(
+                sd_round_box(p - c[1], Vec3::splat(0.5), 0.1),
+                3,
+            ))
+            .union(Sample::new(sd_capped_cylinder(p - c[2], 0.5, 0.75), 4))
+            .union(Sample::new(sd_torus(p - c[3], 0.55, 0.25), 5))
+            .union(Sample::new(sd_sphere(p - c[4], 0.7), 6))
+    }
+}
