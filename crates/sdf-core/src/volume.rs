@@ -17,7 +17,8 @@
 //! ΔTᵢ = exp(−σ ρᵢ Δt)
 //! L  += T · Sᵢ · (1 − ΔTᵢ)          T *= ΔTᵢ
 //! Sᵢ  = albedo · (sun · T_sun(pᵢ) · 4π·p_HG(cos θ) + ambient)
-//! T_sun(pᵢ) = exp(−σ Σⱼ ρ(pᵢ + (j + ½) Δl · l) Δl)          the light march (self-shadowing)
+//! T_sun(pᵢ) = exp(−σ Σⱼ ρ(pᵢ + (j + ½) Δl · l) Δl)          the light march (self-shadowing,
+//!                                                             on a 2-octave fbm: LIGHT_OCTAVES)
 //! p_HG(cos θ) = (1 − g²) / (4π (1 + g² − 2g cos θ)^{3/2})   Henyey-Greenstein phase
 //! ```
 //!
@@ -43,6 +44,10 @@ use crate::render::SceneShader;
 use crate::scene::Scene;
 use crate::sdf::Sdf;
 use crate::shading::PixelShader;
+
+/// Octaves of the clouds' fbm the light march samples: self-shadowing needs only the large
+/// shapes, and the light march is most of the cost.
+pub const LIGHT_OCTAVES: u32 = 2;
 
 /// Where the medium is dense.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -206,10 +211,18 @@ impl Volume {
         }
     }
 
-    /// The field `raw(p)`: the density is `density · clamp(raw, 0, 1)`.
+    /// The field `raw(p)`: the density is zero where it is `<= 0` ([`Volume::density_of`]).
     #[inline]
     #[must_use]
     pub fn raw(&self, p: Vec3) -> f32 {
+        self.raw_octaves(p, u32::MAX)
+    }
+
+    /// [`Volume::raw`] with the clouds' fbm cut to at most `max_octaves` octaves (the light
+    /// march's coarser level of detail).
+    #[inline]
+    #[must_use]
+    pub fn raw_octaves(&self, p: Vec3, max_octaves: u32) -> f32 {
         match self.field {
             DensityField::Slab { bottom, top } => (p.y - bottom).min(top - p.y),
             DensityField::Clouds {
@@ -221,7 +234,8 @@ impl Volume {
             } => {
                 let h = ((p.y - self.min.y) / (self.max.y - self.min.y)).clamp(0.0, 1.0);
                 let shape = 4.0 * h * (1.0 - h);
-                fbm3(p * frequency + offset, octaves) + coverage - falloff * (1.0 - shape)
+                fbm3(p * frequency + offset, octaves.min(max_octaves)) + coverage
+                    - falloff * (1.0 - shape)
             }
         }
     }
@@ -272,7 +286,8 @@ impl Volume {
                 break;
             }
             let dl = self.light_step.min(exit - t);
-            depth += self.density_at(p + l * (t + 0.5 * dl)) * dl;
+            let raw = self.raw_octaves(p + l * (t + 0.5 * dl), LIGHT_OCTAVES);
+            depth += self.density_of(raw) * dl;
             c.volume_light_steps += 1;
             t += dl;
         }
