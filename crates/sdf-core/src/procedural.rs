@@ -10,7 +10,7 @@
 //!          albedo = mix(light, dark, ring^3),     roughness 0.55 … 0.7
 //! marble   v = ½ + ½ sin(4 q.x + 6 · fbm(q));    albedo = mix(vein, white, v^0.35)
 //! brushed  s = fbm(q.x, 60 q.y, 60 q.z)  (stretched: streaks along x)
-//!          roughness = 0.28 + 0.18 s,  metallic 1
+//!          roughness = 0.38 + 0.2 s,  metallic 1
 //! plastic  albedo as given, roughness 0.25, metallic 0 (a smooth dielectric)
 //! leather  h = fbm(14 q) (the height of the grain);  n' = normalize(n − β (∇h − (∇h·n) n))
 //! ```
@@ -131,6 +131,16 @@ impl ProceduralKind {
             ProceduralKind::Plastic => "plastic",
             ProceduralKind::Leather => "leather",
         }
+    }
+
+    /// Parse a name; the error lists the known names.
+    pub fn parse(name: &str) -> Result<ProceduralKind, String> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| {
+                format!("unknown material `{name}` (wood, marble, brushed-metal, plastic, leather)")
+            })
     }
 
     /// The kind after this one in [`ProceduralKind::ALL`], wrapping around.
@@ -310,7 +320,7 @@ impl Procedural {
             ProceduralKind::BrushedMetal => {
                 let s = fbm3(Vec3::new(q.x, q.y * 60.0, q.z * 60.0), 3);
                 let albedo = Vec3::new(0.91, 0.92, 0.92) * (0.95 + 0.05 * s);
-                (albedo, 0.28 + 0.18 * s, 1.0)
+                (albedo, 0.38 + 0.2 * s, 1.0)
             }
             ProceduralKind::Plastic => (self.tint, 0.25, 0.0),
             ProceduralKind::Leather => {

@@ -44,7 +44,7 @@ impl MaterialsScene {
     /// The default view.
     #[must_use]
     pub fn orbit() -> OrbitCamera {
-        OrbitCamera::from_eye(Vec3::new(0.2, 2.6, -5.6), Vec3::new(0.2, 0.5, 0.2), 1.7)
+        OrbitCamera::from_eye(Vec3::new(0.2, 2.1, -4.4), Vec3::new(0.2, 0.45, 0.2), 1.6)
     }
 
     /// Materials for `kinds` on the five objects, bump on or off.
