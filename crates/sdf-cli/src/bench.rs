@@ -11,7 +11,7 @@ use sdf_app::{Chapter, Counters, Frame, FrameContext};
 use serde::Serialize;
 
 /// Every chapter `sdf bench` knows, in order.
-pub const CHAPTERS: [&str; 7] = [
+pub const CHAPTERS: [&str; 10] = [
     "ch01-2d",
     "ch02-3d",
     "ch03-lighting",
@@ -19,13 +19,17 @@ pub const CHAPTERS: [&str; 7] = [
     "ch05-reflections",
     "ch06-booleans",
     "ch07-terrain",
+    "ch11-camera-effects",
+    "ch12-clouds",
+    "ch13-materials",
 ];
 
 /// Flags of `sdf bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// Chapters to measure (default: all): ch01-2d, ch02-3d, ch03-lighting, ch04-shadows,
-    /// ch05-reflections, ch06-booleans, ch07-terrain.
+    /// ch05-reflections, ch06-booleans, ch07-terrain, ch11-camera-effects, ch12-clouds,
+    /// ch13-materials.
     scenes: Vec<String>,
     /// Frames to time per chapter (after one warm-up frame).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -143,6 +147,9 @@ fn bench_named(name: &str, args: &BenchArgs) -> Result<BenchRow, String> {
         "ch05-reflections" => chapter!(ch05_reflections, Demo),
         "ch06-booleans" => chapter!(ch06_booleans, Demo),
         "ch07-terrain" => chapter!(ch07_terrain, Demo),
+        "ch11-camera-effects" => chapter!(ch11_camera_effects, Demo),
+        "ch12-clouds" => chapter!(ch12_clouds, Demo),
+        "ch13-materials" => chapter!(ch13_materials, Demo),
         other => return Err(format!("unknown chapter `{other}`")),
     })
 }
