@@ -16,6 +16,9 @@
 //! | [`operators`] | ⑧ Boolesche Operationen (sharp, and smooth: `SmoothKind`), domain repetition |
 //! | [`scenes`], [`shading`] | the chapters' scenes and chapter 2's simple shading |
 //! | [`analytic`] | closed-form intersections the tests and the accuracy tool compare against |
+//! | [`camera_effects`], [`bloom`] | ⑩ Aussicht auf Teil 2: Tiefenunschärfe (thin lens), Überstrahlung |
+//! | [`volume`] | ⑩ Aussicht auf Teil 2: volumetrische Effekte (clouds, Beer-Lambert) |
+//! | [`procedural`] | ⑩ Aussicht auf Teil 2: bessere Materialien (wood, marble, metal, plastic, leather) |
 //!
 //! Conventions (after Inigo Quilez's catalogue and hg_sdf): `sd_*` are distance functions,
 //! centred at the origin, y up, each documented as **exact** (the true Euclidean distance) or
