@@ -133,11 +133,8 @@ impl Chapter for Demo {
             Key::V => self.clouds_on = !self.clouds_on,
             _ => return None,
         }
-        let time = match self.volume.field {
-            sdf_core::volume::DensityField::Clouds { offset, .. } => offset.x / CloudsScene::WIND.x,
-            sdf_core::volume::DensityField::Slab { .. } => 0.0,
-        };
-        self.sync(time);
+        // The field keeps the wind of the last frame; the next frame moves it on.
+        self.scene.effects.volume = self.clouds_on.then_some(self.volume);
         Some(self.status())
     }
 

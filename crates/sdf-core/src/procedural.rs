@@ -414,6 +414,11 @@ mod tests {
             assert!(angle <= max + 1e-3, "{angle} > {max}");
             largest = largest.max(angle);
         }
+        eprintln!(
+            "largest tilt {:.1}° of the bound {:.1}°",
+            largest.to_degrees(),
+            max.to_degrees()
+        );
         assert!(largest > 0.05, "the bump tilts the normal: {largest}");
         let flat = Procedural { bump: 0.0, ..m };
         for (p, n) in points() {

@@ -532,6 +532,10 @@ mod tests {
                     s.transmittance
                 );
             }
+            eprintln!(
+                "density {density}: fixed {} steps, adaptive {} steps",
+                fixed.steps, adaptive.steps
+            );
             assert!(
                 adaptive.steps * 3 < fixed.steps,
                 "adaptive {} vs fixed {}",
