@@ -33,13 +33,25 @@ use crate::scene::Material;
 /// Largest `|∇n|` of [`value_noise3`]: `2 · 15/8 · √3 ≈ 6.50`.
 pub const NOISE3_GRADIENT_BOUND: f32 = 2.0 * 1.875 * 1.732_050_8;
 
+/// The per-axis multipliers of [`hash3`].
+const HASH_X: u32 = 0x8da6_b343;
+const HASH_Y: u32 = 0xd816_3841;
+const HASH_Z: u32 = 0xcb1a_b31f;
+
 /// A deterministic hash of the lattice point `(x, y, z)` to a value in `[-1, 1)`.
 #[inline]
 #[must_use]
 pub fn hash3(x: i32, y: i32, z: i32) -> f32 {
-    let mut h = (x as u32).wrapping_mul(0x8da6_b343)
-        ^ (y as u32).wrapping_mul(0xd816_3841)
-        ^ (z as u32).wrapping_mul(0xcb1a_b31f);
+    finish_hash(
+        (x as u32).wrapping_mul(HASH_X)
+            ^ (y as u32).wrapping_mul(HASH_Y)
+            ^ (z as u32).wrapping_mul(HASH_Z),
+    )
+}
+
+/// The mixing rounds of [`hash3`] after the per-axis products are combined.
+#[inline]
+fn finish_hash(mut h: u32) -> f32 {
     h ^= h >> 15;
     h = h.wrapping_mul(0x2c1b_3c6d);
     h ^= h >> 12;
@@ -54,16 +66,29 @@ pub fn hash3(x: i32, y: i32, z: i32) -> f32 {
 pub fn value_noise3(p: Vec3) -> f32 {
     let i = p.floor();
     let f = p - i;
-    let (x, y, z) = (i.x as i32, i.y as i32, i.z as i32);
-    let (x1, y1, z1) = (x.wrapping_add(1), y.wrapping_add(1), z.wrapping_add(1));
+    let (x, y, z) = (i.x as i32 as u32, i.y as i32 as u32, i.z as i32 as u32);
+    // The per-axis products of `hash3`, once per axis instead of once per corner.
+    let (hx0, hx1) = (
+        x.wrapping_mul(HASH_X),
+        x.wrapping_add(1).wrapping_mul(HASH_X),
+    );
+    let (hy0, hy1) = (
+        y.wrapping_mul(HASH_Y),
+        y.wrapping_add(1).wrapping_mul(HASH_Y),
+    );
+    let (hz0, hz1) = (
+        z.wrapping_mul(HASH_Z),
+        z.wrapping_add(1).wrapping_mul(HASH_Z),
+    );
     let u = fade(f.x).0;
     let v = fade(f.y).0;
     let w = fade(f.z).0;
     let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
-    let x00 = lerp(hash3(x, y, z), hash3(x1, y, z), u);
-    let x10 = lerp(hash3(x, y1, z), hash3(x1, y1, z), u);
-    let x01 = lerp(hash3(x, y, z1), hash3(x1, y, z1), u);
-    let x11 = lerp(hash3(x, y1, z1), hash3(x1, y1, z1), u);
+    let h = |a: u32, b: u32, c: u32| finish_hash(a ^ b ^ c);
+    let x00 = lerp(h(hx0, hy0, hz0), h(hx1, hy0, hz0), u);
+    let x10 = lerp(h(hx0, hy1, hz0), h(hx1, hy1, hz0), u);
+    let x01 = lerp(h(hx0, hy0, hz1), h(hx1, hy0, hz1), u);
+    let x11 = lerp(h(hx0, hy1, hz1), h(hx1, hy1, hz1), u);
     lerp(lerp(x00, x10, v), lerp(x01, x11, v), w)
 }
 
@@ -385,6 +410,18 @@ mod tests {
             assert!((-1.0..=1.0).contains(&n3));
         }
         assert!(hi - lo > 0.5, "the noise varies: {lo}..{hi}");
+    }
+
+    #[test]
+    fn value_noise3_blends_the_corner_hashes() {
+        // At lattice points the noise is the hash itself; the factored hashing agrees.
+        for (x, y, z) in [(0, 0, 0), (3, -7, 12), (-1, -1, -1), (100_000, 5, -99_999)] {
+            let p = Vec3::new(x as f32, y as f32, z as f32);
+            assert_eq!(value_noise3(p), hash3(x, y, z));
+        }
+        // Half-way along x between two lattice points: the mean of the two hashes.
+        let mid = value_noise3(Vec3::new(2.5, 1.0, -4.0));
+        assert!((mid - 0.5 * (hash3(2, 1, -4) + hash3(3, 1, -4))).abs() < 1e-6);
     }
 
     #[test]
