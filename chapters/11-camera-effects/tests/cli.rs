@@ -1,7 +1,7 @@
 //! `ch11-camera-effects` as a user runs it: bad flags are clear errors; the counters show
 //! exactly the extra lens rays and the bloomed pixels, and zero of each when an effect is off.
 
-use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, run, stats, temp_path};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch11-camera-effects");
 const PIXELS: u64 = 160 * 90;
@@ -80,4 +80,9 @@ fn bad_flags_are_clear_errors() {
             &["--frobnicate"],
         ],
     );
+}
+
+#[test]
+fn without_a_display_it_says_how_to_render_headless() {
+    assert_no_display_hint(BIN);
 }

@@ -1,7 +1,7 @@
 //! `ch12-clouds` as a user runs it: bad flags are clear errors; the volume's work is counted,
 //! zero without clouds, and the solids cost the same with and without them.
 
-use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, run, stats, temp_path};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch12-clouds");
 
@@ -79,4 +79,9 @@ fn bad_flags_are_clear_errors() {
             &["--fixed", "yes"],
         ],
     );
+}
+
+#[test]
+fn without_a_display_it_says_how_to_render_headless() {
+    assert_no_display_hint(BIN);
 }

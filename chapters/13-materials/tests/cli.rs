@@ -1,7 +1,7 @@
 //! `ch13-materials` as a user runs it: bad flags are clear errors; procedural shading is
 //! counted and costs no SDF evaluation or ray; --png writes the image.
 
-use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, run, stats, temp_path};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch13-materials");
 
@@ -79,4 +79,9 @@ fn bad_flags_are_clear_errors() {
             &["--light-angle", "1e9"],
         ],
     );
+}
+
+#[test]
+fn without_a_display_it_says_how_to_render_headless() {
+    assert_no_display_hint(BIN);
 }
