@@ -118,6 +118,17 @@ fn the_focus_plane_stays_sharp_and_far_objects_blur() {
     let far_ratio = edge_sharpness(&blurred, s[3], r) / edge_sharpness(&pin, s[3], r);
     eprintln!("sharpness kept: near {near_ratio:.3}, focus {focus_ratio:.3}, far {far_ratio:.3}");
     assert!(focus_ratio > 0.85, "in focus: {focus_ratio}");
+    // The pixel at the centre of the sphere in focus barely changes; the far sphere's
+    // silhouette pixels change a lot (measured at the ring, above).
+    let cam = CameraEffectsScene::orbit().camera().unwrap();
+    let (cx, cy, _) = project(&cam, s[1], r);
+    let (a, b) = (
+        pin.rgb(cx as u32, cy as u32),
+        blurred.rgb(cx as u32, cy as u32),
+    );
+    let centre_change = (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap();
+    eprintln!("centre pixel of the sphere in focus changes by {centre_change} levels");
+    assert!(centre_change <= 4, "{a:?} -> {b:?}");
     // Out of focus, both lose at least a fifth more of their edge than the focused one.
     assert!(far_ratio < 0.8 * focus_ratio, "far: {far_ratio}");
     assert!(near_ratio < 0.8 * focus_ratio, "near: {near_ratio}");
