@@ -58,6 +58,16 @@ pub struct FrameStats {
     pub aa_samples: u64,
     /// Pixels that got more than one sample or a coverage blend.
     pub aa_pixels: u64,
+    /// Extra primary rays cast for depth of field.
+    pub dof_samples: u64,
+    /// Pixels above the bloom threshold.
+    pub bloom_pixels: u64,
+    /// Density samples along camera rays through a volume.
+    pub volume_steps: u64,
+    /// Density samples along light rays inside a volume.
+    pub volume_light_steps: u64,
+    /// Shading points with a procedural material.
+    pub procedural_shades: u64,
 }
 
 impl FrameStats {
@@ -100,6 +110,11 @@ impl FrameStats {
             ao_evals: c.ao_evals,
             aa_samples: c.aa_samples,
             aa_pixels: c.aa_pixels,
+            dof_samples: c.dof_samples,
+            bloom_pixels: c.bloom_pixels,
+            volume_steps: c.volume_steps,
+            volume_light_steps: c.volume_light_steps,
+            procedural_shades: c.procedural_shades,
         }
     }
 }

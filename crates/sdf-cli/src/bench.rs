@@ -12,7 +12,7 @@ use serde::Serialize;
 
 /// Every chapter `sdf bench` knows, in order, and `basic-objects`: the target
 /// scene (chapter 4's basic objects, Blinn-Phong, one point light with a hard shadow).
-pub const CHAPTERS: [&str; 11] = [
+pub const CHAPTERS: [&str; 14] = [
     "ch01-2d",
     "ch02-3d",
     "basic-objects",
@@ -24,6 +24,9 @@ pub const CHAPTERS: [&str; 11] = [
     "ch08-domain",
     "ch09-occlusion",
     "ch10-antialiasing",
+    "ch11-camera-effects",
+    "ch12-clouds",
+    "ch13-materials",
 ];
 
 /// Flags of `sdf bench`.
@@ -31,7 +34,8 @@ pub const CHAPTERS: [&str; 11] = [
 pub struct BenchArgs {
     /// Chapters to measure (default: all): ch01-2d, ch02-3d, basic-objects (chapter 4 with
     /// hard shadows), ch03-lighting, ch04-shadows, ch05-reflections, ch06-booleans,
-    /// ch07-terrain, ch08-domain, ch09-occlusion, ch10-antialiasing.
+    /// ch07-terrain, ch08-domain, ch09-occlusion, ch10-antialiasing, ch11-camera-effects,
+    /// ch12-clouds, ch13-materials.
     scenes: Vec<String>,
     /// Frames to time per chapter (after one warm-up frame).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10_000))]
@@ -166,6 +170,9 @@ fn bench_named(name: &str, args: &BenchArgs) -> Result<BenchRow, String> {
         "ch08-domain" => chapter!(ch08_domain, Demo),
         "ch09-occlusion" => chapter!(ch09_occlusion, Demo),
         "ch10-antialiasing" => chapter!(ch10_antialiasing, Demo),
+        "ch11-camera-effects" => chapter!(ch11_camera_effects, Demo),
+        "ch12-clouds" => chapter!(ch12_clouds, Demo),
+        "ch13-materials" => chapter!(ch13_materials, Demo),
         other => return Err(format!("unknown chapter `{other}`")),
     })
 }

@@ -45,6 +45,16 @@ pub struct Counters {
     pub aa_samples: u64,
     /// Pixels that got more than one sample or a coverage blend.
     pub aa_pixels: u64,
+    /// Extra primary rays cast for depth of field (lens samples beyond the first per pixel).
+    pub dof_samples: u64,
+    /// Pixels whose linear radiance was above the bloom threshold.
+    pub bloom_pixels: u64,
+    /// Density samples taken along camera rays through a volume.
+    pub volume_steps: u64,
+    /// Density samples taken along light rays toward the sun from inside a volume.
+    pub volume_light_steps: u64,
+    /// Shading points whose material was a procedural pattern.
+    pub procedural_shades: u64,
 }
 
 impl Counters {
@@ -84,6 +94,11 @@ impl Counters {
         self.ao_evals += o.ao_evals;
         self.aa_samples += o.aa_samples;
         self.aa_pixels += o.aa_pixels;
+        self.dof_samples += o.dof_samples;
+        self.bloom_pixels += o.bloom_pixels;
+        self.volume_steps += o.volume_steps;
+        self.volume_light_steps += o.volume_light_steps;
+        self.procedural_shades += o.procedural_shades;
         self
     }
 

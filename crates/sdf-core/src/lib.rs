@@ -21,6 +21,9 @@
 //! | [`domain`] | part 2: repetition, mirroring, folding, twist and bend of space |
 //! | [`occlusion`] | part 2: ambient occlusion along the normal (contact shadows) |
 //! | [`antialias`] | part 2: supersampling patterns, adaptive refinement, cone coverage |
+//! | [`camera_effects`], [`bloom`] | ⑩ Aussicht auf Teil 2: Tiefenunschärfe (thin lens), Überstrahlung |
+//! | [`volume`] | ⑩ Aussicht auf Teil 2: volumetrische Effekte (clouds, Beer-Lambert) |
+//! | [`procedural`] | ⑩ Aussicht auf Teil 2: bessere Materialien (wood, marble, metal, plastic, leather) |
 //!
 //! Conventions (after Inigo Quilez's catalogue and hg_sdf): `sd_*` are distance functions,
 //! centred at the origin, y up, each documented as **exact** (the true Euclidean distance) or
@@ -35,7 +38,9 @@
 pub mod accel;
 pub mod analytic;
 pub mod antialias;
+pub mod bloom;
 pub mod camera;
+pub mod camera_effects;
 pub mod counters;
 pub mod domain;
 pub mod lighting;
@@ -48,6 +53,7 @@ pub mod packet;
 pub mod post;
 pub mod primitives;
 pub mod primitives2d;
+pub mod procedural;
 pub mod ray;
 pub mod relaxed;
 pub mod render;
@@ -57,6 +63,7 @@ pub mod sdf;
 pub mod shading;
 pub mod shadows;
 pub mod terrain;
+pub mod volume;
 
 pub use camera::{Camera, CameraError, OrbitCamera};
 pub use counters::Counters;

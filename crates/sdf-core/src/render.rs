@@ -187,14 +187,15 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
         vis: &mut Vis<'_>,
         c: &mut Counters,
     ) -> Vec3 {
+        let (m, n) = self.patterned(p, n, id, c);
         if self.scene.effects.shading == ShadingModel::Flat {
-            return self.scene.material(id).albedo;
+            return m.albedo;
         }
         let computed;
         let terms: &LightTerms = match vis {
             Vis::Replay(_, terms) => terms,
             _ => {
-                computed = self.light_terms(p, n, v, id);
+                computed = self.light_terms(p, n, v, id, &m);
                 &computed
             }
         };
@@ -219,8 +220,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
     /// light that reaches the surface (`n·l > 0` and a non-zero BRDF) the BRDF times the
     /// light's radiance, its direction and distance.
     #[inline]
-    fn light_terms(&self, p: Vec3, n: Vec3, v: Vec3, id: u16) -> LightTerms {
-        let m: &Material = self.scene.material(id);
+    fn light_terms(&self, p: Vec3, n: Vec3, v: Vec3, id: u16, m: &Material) -> LightTerms {
         let e = &self.scene.effects;
         let specular = RenderPlan::bit(self.plan.specular, self.material_index(id));
         let mut terms = LightTerms {
@@ -256,6 +256,28 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             terms.distance[i] = inc.distance;
         }
         terms
+    }
+
+    /// The material and normal that shade `p`: a procedural material (chapter 13) replaces
+    /// albedo, roughness, metallic and normal (counted in `procedural_shades`); a plain one
+    /// (`procedural: None`) is used as it is.
+    #[inline]
+    fn patterned(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        id: u16,
+        c: &mut Counters,
+    ) -> (std::borrow::Cow<'a, Material>, Vec3) {
+        let m: &'a Material = self.scene.material(id);
+        match m.procedural {
+            None => (std::borrow::Cow::Borrowed(m), n),
+            Some(kind) => {
+                c.procedural_shades += 1;
+                let s = kind.surface(p, n);
+                (std::borrow::Cow::Owned(s.apply(m)), s.normal)
+            }
+        }
     }
 
     /// The shadow ray light `i` needs at `p`, if it casts shadows.
@@ -580,6 +602,7 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
         let packet_shadows = self.plan.shadow_lights() > 0 && self.plan.bounces == 0;
         if let (true, Some(normals), Some(materials)) = (packet_shadows, normals, materials) {
             let mut points = [Vec3::ZERO; LANES];
+            let mut lit_normals = normals;
             let mut lit = 0u32;
             for i in 0..out.len() {
                 let r = &results[i];
@@ -588,10 +611,13 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
                 }
                 // The surface point as `radiance_from` finds it (same p, n and material).
                 points[i] = rays[i].at(r.t);
-                terms[i] = self.light_terms(points[i], normals[i], -rays[i].dir, materials[i]);
+                let mut uncounted = Counters::default();
+                let (m, n) = self.patterned(points[i], normals[i], materials[i], &mut uncounted);
+                lit_normals[i] = n;
+                terms[i] = self.light_terms(points[i], n, -rays[i].dir, materials[i], &m);
                 lit |= 1 << i;
             }
-            self.packet_shadows(&points, &normals, &terms, lit, &mut answers, c);
+            self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
         }
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let n = normals.map(|n| n[i]);

@@ -12,6 +12,9 @@ mod antialias;
 mod basic_objects;
 mod booleans;
 mod domain;
+mod camera_effects;
+mod clouds;
+mod materials;
 mod mirror_room;
 mod occlusion;
 mod pbr_playground;
@@ -21,6 +24,9 @@ pub use antialias::AntialiasScene;
 pub use basic_objects::BasicObjects;
 pub use booleans::BooleansScene;
 pub use domain::{DomainMode, DomainScene};
+pub use camera_effects::CameraEffectsScene;
+pub use clouds::CloudsScene;
+pub use materials::MaterialsScene;
 pub use mirror_room::MirrorRoom;
 pub use occlusion::OcclusionScene;
 pub use pbr_playground::PbrPlayground;
@@ -58,11 +64,18 @@ pub enum NamedScene {
     Occlusion,
     /// Chapter 10's [`AntialiasScene`].
     Antialias,
+    /// Chapter 11's [`CameraEffectsScene`] (the solids; depth of field and bloom are not
+    /// part of the distance).
+    CameraEffects,
+    /// Chapter 12's [`CloudsScene`]: the solids only (the clouds are a density, not an SDF).
+    Clouds,
+    /// Chapter 13's [`MaterialsScene`].
+    Materials,
 }
 
 impl NamedScene {
     /// All named scenes, in the order `--help` lists them.
-    pub const ALL: [NamedScene; 14] = [
+    pub const ALL: [NamedScene; 17] = [
         NamedScene::Sphere,
         NamedScene::Plane,
         NamedScene::Box,
@@ -77,6 +90,9 @@ impl NamedScene {
         NamedScene::Domain,
         NamedScene::Occlusion,
         NamedScene::Antialias,
+        NamedScene::CameraEffects,
+        NamedScene::Clouds,
+        NamedScene::Materials,
     ];
 
     /// The name used on the command line.
@@ -97,6 +113,9 @@ impl NamedScene {
             NamedScene::Domain => "domain",
             NamedScene::Occlusion => "occlusion",
             NamedScene::Antialias => "antialias",
+            NamedScene::CameraEffects => "camera-effects",
+            NamedScene::Clouds => "clouds",
+            NamedScene::Materials => "materials",
         }
     }
 
@@ -131,6 +150,9 @@ impl Sdf for NamedScene {
             NamedScene::Domain => domain_default().distance(p),
             NamedScene::Occlusion => OcclusionScene.distance(p),
             NamedScene::Antialias => AntialiasScene.distance(p),
+            NamedScene::CameraEffects => CameraEffectsScene.distance(p),
+            NamedScene::Clouds => CloudsScene.distance(p),
+            NamedScene::Materials => MaterialsScene.distance(p),
         }
     }
 
@@ -147,6 +169,9 @@ impl Sdf for NamedScene {
             NamedScene::Domain => domain_default().sample(p),
             NamedScene::Occlusion => OcclusionScene.sample(p),
             NamedScene::Antialias => AntialiasScene.sample(p),
+            NamedScene::CameraEffects => CameraEffectsScene.sample(p),
+            NamedScene::Clouds => CloudsScene.sample(p),
+            NamedScene::Materials => MaterialsScene.sample(p),
             _ => Sample::new(self.distance(p), 0),
         }
     }
