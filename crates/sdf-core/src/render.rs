@@ -464,9 +464,9 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
 }
 
 impl<S: Sdf> SceneShader<'_, S> {
-    /// Answer the recorded shadow queries of a span, one packet march per light, and count
-    /// the rays as the scalar path would.
-    #[allow(clippy::too_many_arguments)]
+    /// Answer the shadow rays a span's shading asks for, one packet march per light, and
+    /// count the rays as the scalar path would.
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     fn packet_shadows(
         &self,
         points: &[Vec3; LANES],

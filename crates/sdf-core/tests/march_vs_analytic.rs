@@ -360,7 +360,7 @@ fn rays_for_solid(rng: &mut Rng, shape: &Shape, n: usize) -> Vec<Ray> {
         };
         let Some(ray) = ray else { continue };
         let d0 = shape.reference(ray.origin.as_dvec3());
-        if d0 < -DEPTH || d0 > 0.05 {
+        if !(-DEPTH..=0.05).contains(&d0) {
             rays.push(ray);
         }
     }

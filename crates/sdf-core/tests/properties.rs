@@ -230,7 +230,7 @@ proptest! {
         let f = f64::from(op_subtract(sd_box(p, b), remove));
         let (mut lo, mut hi) = ((-b).as_dvec3(), b.as_dvec3());
         if flip {
-            lo[axis] = f64::from(c) * -1.0;
+            lo[axis] = -f64::from(c);
         } else {
             hi[axis] = f64::from(c);
         }

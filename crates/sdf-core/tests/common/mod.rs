@@ -615,7 +615,7 @@ pub fn pt_config(cases: u32) -> proptest::test_runner::Config {
     proptest::test_runner::Config {
         cases,
         max_global_rejects: cases / 2,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5d_f7ac_e5),
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5df7_ace5),
         failure_persistence: None,
         ..proptest::test_runner::Config::default()
     }
