@@ -7,10 +7,11 @@
 
 use sdf_app::frame::pack;
 use sdf_app::{render_shader, Counters, Frame};
+use sdf_core::operators::{BoolOp, SmoothKind};
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
 use sdf_core::scene::{ShadingModel, Shadows};
-use sdf_core::scenes::{BasicObjects, PbrPlayground};
+use sdf_core::scenes::{BasicObjects, BooleansScene, PbrPlayground};
 use sdf_core::shading::PixelShader;
 use sdf_core::Sdf;
 use sdf_tests::golden::{compare, frame_image, Tolerance};
@@ -86,6 +87,12 @@ fn scene_packets_equal_the_plain_loop_bit_for_bit() {
         let scene = PbrPlayground::scene(shading);
         assert_packets_equal_plain(&scene, &format!("PBR playground {shading:?}"));
     }
+    for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+        let scene = BooleansScene::scene(BooleansScene::new(op, None, 0.2));
+        assert_packets_equal_plain(&scene, &format!("booleans {op:?}"));
+    }
+    let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Round), 0.3);
+    assert_packets_equal_plain(&BooleansScene::scene(smooth), "booleans, round union");
 }
 
 #[test]

@@ -121,6 +121,18 @@ impl Sub for Vec3x8 {
     }
 }
 
+impl Add<Vec3> for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline]
+    fn add(self, o: Vec3) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x + F8::splat(o.x),
+            y: self.y + F8::splat(o.y),
+            z: self.z + F8::splat(o.z),
+        }
+    }
+}
+
 impl Sub<Vec3> for Vec3x8 {
     type Output = Vec3x8;
     #[inline]

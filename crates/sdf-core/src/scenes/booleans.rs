@@ -16,9 +16,11 @@ use crate::normals::NormalMethod;
 use crate::operators::{
     op_smooth_intersect_with, op_smooth_subtract_with, op_smooth_union_with, BoolOp, SmoothKind,
 };
+use crate::packet::{sd_box_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::primitives::{sd_box, sd_plane, sd_round_box, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
+use wide::CmpGt;
 
 /// The boolean-operations scene; its fields are the operator, smooth variant and `k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -328,6 +330,65 @@ impl Sdf for BooleansScene {
         s
     }
 
+    const SIMD: bool = true;
+
+    /// With sharp operators (the default) the whole field in SIMD lanes, bit-equal to
+    /// `distance`; with a smooth kind lane by lane (the smooth minima have no packet form).
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        if self.k() > 0.0 && self.k().is_finite() {
+            let lanes = p.to_lanes();
+            return F8::from(std::array::from_fn::<f32, 8, _>(|i| {
+                self.distance(lanes[i])
+            }));
+        }
+        let margin = F8::splat(Self::BOUNDING_MARGIN);
+        // `object`: the bounding shape's distance far away, the object's own near it.
+        let object = |bound: F8, exact: F8| bound.cmp_gt(margin).blend(bound, exact);
+        let cross = |q: Vec3x8, w: f32, len: f32| {
+            let x = sd_box_x8(q, Vec3::new(len, w, w));
+            let y = sd_box_x8(q, Vec3::new(w, len, w));
+            let z = sd_box_x8(q, Vec3::new(w, w, len));
+            x.fast_min(y).fast_min(z)
+        };
+        let frame = {
+            let q = p - Self::FRAME_CENTRE;
+            let bound = sd_box_x8(q, Vec3::splat(Self::FRAME_HALF));
+            let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
+            let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
+            object(bound, cube.fast_max(-bars))
+        };
+        let cube = {
+            let q = p - Self::CUBE_CENTRE;
+            let cube = sd_box_x8(q, Vec3::splat(Self::CUBE_HALF));
+            let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
+            object(cube, cube.fast_max(-bars))
+        };
+        let sphere = {
+            let q = p - Self::SPHERE_CENTRE;
+            let sphere = sd_sphere_x8(q, Self::SPHERE_RADIUS);
+            let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
+            object(sphere, sphere.fast_max(-bars))
+        };
+        let mut d = sd_plane_x8(p, 0.0)
+            .fast_min(frame)
+            .fast_min(cube)
+            .fast_min(sphere);
+        for i in 0..3 {
+            let q = p - Self::PAIR_CENTRES[i];
+            let off = Self::PAIR_AXIS * Self::PAIR_OFFSETS[i];
+            let a = sd_sphere_x8(q + off, Self::PAIR_RADIUS);
+            let b = sd_sphere_x8(q - off, Self::PAIR_RADIUS);
+            let (bound, exact) = match self.op {
+                BoolOp::Union => (a.fast_min(b) - F8::ZERO, a.fast_min(b)),
+                BoolOp::Subtract => (a, a.fast_max(-b)),
+                BoolOp::Intersect => (a.fast_max(b), a.fast_max(b)),
+            };
+            d = d.fast_min(object(bound, exact));
+        }
+        d
+    }
+
     /// The floor `y = 0` and the box around the frame, the cut cube and sphere and the three
     /// pairs (each pair's spheres grown by half the blend width, which bounds every smooth
     /// union). Subtractions and intersections only remove, so their first shape bounds them.
@@ -356,6 +417,35 @@ impl Sdf for BooleansScene {
 mod layout_tests {
     use super::*;
     use crate::accel::layout_violation;
+
+    #[test]
+    fn packet_distance_equals_scalar_for_every_operator() {
+        let mut seed = 17u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32
+        };
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            for smooth in [None, Some(SmoothKind::Quadratic)] {
+                let scene = BooleansScene::new(op, smooth, 0.3);
+                for _ in 0..3000 {
+                    let p: [Vec3; 8] = std::array::from_fn(|_| {
+                        Vec3::new(rnd() * 9.0 - 4.5, rnd() * 5.0 - 0.5, rnd() * 6.0 - 2.0)
+                    });
+                    let got = scene.distance_x8(Vec3x8::from_lanes(&p)).to_array();
+                    for i in 0..8 {
+                        let want = scene.distance(p[i]);
+                        assert_eq!(
+                            got[i].to_bits(),
+                            want.to_bits(),
+                            "{op:?} {smooth:?} {}",
+                            p[i]
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn layout_is_a_bound_for_every_operator() {
