@@ -1,0 +1,369 @@
+//! The compiled scene: a flat instruction list run by one tight `match` loop.
+//!
+//! A shape tree from a file is compiled once ([`crate::build`]) into [`Op`]s in postfix
+//! order: leaves push a [`Sample`] (distance and material), operators pop two and push one,
+//! point transforms save the point on a small point stack and restore it after their subtree.
+//! Both stacks are fixed-size arrays on the machine stack ([`STACK`] entries, checked at
+//! compile time), so an evaluation allocates nothing and dispatches once per instruction —
+//! this is the one interpreter in the workspace; it is not `dyn` per primitive. A primitive's
+//! centre is folded into its instruction, and a primitive followed by a union becomes one
+//! instruction that unions into the top of the stack.
+//!
+//! Animation time enters only through [`Program::set_time`], which rewrites the phases of the
+//! time-dependent instructions, so the hot loop never sees `t`.
+
+use glam::{Mat3, Vec2, Vec3};
+use sdf_core::operators::{
+    op_repeat, op_repeat_limited, op_smooth_intersect_with, op_smooth_subtract_with,
+    op_smooth_union_with, SmoothKind,
+};
+use sdf_core::primitives::{
+    sd_box, sd_capped_cylinder, sd_capsule, sd_cone, sd_cylinder, sd_ellipsoid, sd_hex_prism,
+    sd_octahedron, sd_plane, sd_plane_normal, sd_round_box, sd_sphere, sd_torus,
+};
+use sdf_core::{MaterialId, Sample, Sdf};
+
+/// Capacity of each evaluation stack; the compiler rejects trees that would need more.
+pub const STACK: usize = 32;
+const MASK: usize = STACK - 1;
+
+/// A primitive shape with its centre folded in (`c`: evaluate at `p - c`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Prim {
+    /// `sd_plane(p, h)`.
+    Plane { h: f32 },
+    /// `sd_plane_normal(p, n, offset)`.
+    PlaneNormal { n: Vec3, offset: f32 },
+    /// `sd_sphere(p - c, r)`.
+    Sphere { c: Vec3, r: f32 },
+    /// `sd_box(p - c, b)`.
+    Box { c: Vec3, b: Vec3 },
+    /// `sd_round_box(p - c, b, r)`.
+    RoundBox { c: Vec3, b: Vec3, r: f32 },
+    /// `sd_torus(p - c, major, minor)`.
+    Torus { c: Vec3, major: f32, minor: f32 },
+    /// `sd_capsule(p, a, b, r)`.
+    Capsule { a: Vec3, b: Vec3, r: f32 },
+    /// `sd_cylinder(p - c, r)`.
+    Cylinder { c: Vec3, r: f32 },
+    /// `sd_capped_cylinder(p - c, r, h)`.
+    CappedCylinder { c: Vec3, r: f32, h: f32 },
+    /// `sd_cone(p - c, r, h)`.
+    Cone { c: Vec3, r: f32, h: f32 },
+    /// `sd_ellipsoid(p - c, r)`.
+    Ellipsoid { c: Vec3, r: Vec3 },
+    /// `sd_octahedron(p - c, s)`.
+    Octahedron { c: Vec3, s: f32 },
+    /// `sd_hex_prism(p - c, h)`.
+    HexPrism { c: Vec3, h: Vec2 },
+}
+
+impl Prim {
+    /// Distance from `p`.
+    #[inline(always)]
+    #[must_use]
+    pub fn distance(&self, p: Vec3) -> f32 {
+        match *self {
+            Prim::Plane { h } => sd_plane(p, h),
+            Prim::PlaneNormal { n, offset } => sd_plane_normal(p, n, offset),
+            Prim::Sphere { c, r } => sd_sphere(p - c, r),
+            Prim::Box { c, b } => sd_box(p - c, b),
+            Prim::RoundBox { c, b, r } => sd_round_box(p - c, b, r),
+            Prim::Torus { c, major, minor } => sd_torus(p - c, major, minor),
+            Prim::Capsule { a, b, r } => sd_capsule(p, a, b, r),
+            Prim::Cylinder { c, r } => sd_cylinder(p - c, r),
+            Prim::CappedCylinder { c, r, h } => sd_capped_cylinder(p - c, r, h),
+            Prim::Cone { c, r, h } => sd_cone(p - c, r, h),
+            Prim::Ellipsoid { c, r } => sd_ellipsoid(p - c, r),
+            Prim::Octahedron { c, s } => sd_octahedron(p - c, s),
+            Prim::HexPrism { c, h } => sd_hex_prism(p - c, h),
+        }
+    }
+}
+
+/// How two samples combine (the material is the sharp operator's choice either way).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Combine {
+    /// `min(a, b)`.
+    Union,
+    /// `max(a, b)`.
+    Intersect,
+    /// `max(a, -b)`.
+    Subtract,
+    /// Smooth union of reach `k`.
+    SmoothUnion(SmoothKind, f32),
+    /// Smooth intersection of reach `k`.
+    SmoothIntersect(SmoothKind, f32),
+    /// Smooth subtraction of reach `k`.
+    SmoothSubtract(SmoothKind, f32),
+}
+
+impl Combine {
+    /// Combine `a` (below) with `b` (top).
+    #[inline(always)]
+    #[must_use]
+    pub fn apply(self, a: Sample, b: Sample) -> Sample {
+        match self {
+            Combine::Union => a.union(b),
+            Combine::Intersect => {
+                if a.distance >= b.distance {
+                    a
+                } else {
+                    b
+                }
+            }
+            Combine::Subtract => {
+                if a.distance >= -b.distance {
+                    a
+                } else {
+                    Sample::new(-b.distance, b.material)
+                }
+            }
+            Combine::SmoothUnion(kind, k) => Sample::new(
+                op_smooth_union_with(kind, a.distance, b.distance, k),
+                a.union(b).material,
+            ),
+            Combine::SmoothIntersect(kind, k) => Sample::new(
+                op_smooth_intersect_with(kind, a.distance, b.distance, k),
+                if a.distance >= b.distance {
+                    a.material
+                } else {
+                    b.material
+                },
+            ),
+            Combine::SmoothSubtract(kind, k) => Sample::new(
+                op_smooth_subtract_with(kind, a.distance, b.distance, k),
+                if a.distance >= -b.distance {
+                    a.material
+                } else {
+                    b.material
+                },
+            ),
+        }
+    }
+}
+
+/// One instruction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Op {
+    /// Push the primitive's sample.
+    Leaf(Prim, MaterialId),
+    /// Union the primitive's sample into the top of the stack.
+    LeafUnion(Prim, MaterialId),
+    /// Pop the top, combine it into the new top.
+    Combine(Combine),
+    /// Negate the top distance (complement).
+    Negate,
+    /// Subtract a radius from the top distance (rounding).
+    Offset(f32),
+    /// Multiply the top distance (undoing a scale).
+    MulDist(f32),
+    /// Save the point, then move it by `-v`.
+    Translate(Vec3),
+    /// Save the point, then turn it by the inverse rotation.
+    Rotate(Mat3),
+    /// Save the point, then scale it by `1 / s` per axis.
+    Scale(Vec3),
+    /// Save the point, then fold it into the repetition cell.
+    Repeat(Vec3),
+    /// Save the point, then fold it into the limited repetition cell.
+    RepeatLimited(Vec3, Vec3),
+    /// Restore the saved point.
+    PopPoint,
+    /// Add the wobble at the current point to the top distance and divide by its Lipschitz
+    /// bound: `(d + amp · Π sin(freq · p_i + phase_i)) / lipschitz`.
+    Wobble {
+        /// Amplitude.
+        amp: f32,
+        /// Spatial frequency.
+        freq: f32,
+        /// Phase per axis (speed × time, set by [`Program::set_time`]).
+        phase: Vec3,
+        /// `1 + amp · freq · √3`.
+        lipschitz: f32,
+    },
+    /// If the top distance (a bound) is beyond `margin`, jump to `skip` keeping it; else pop it.
+    Bound {
+        /// Margin.
+        margin: f32,
+        /// Index of the instruction after the bounded subtree.
+        skip: u32,
+    },
+}
+
+/// A time-dependent instruction and how its parameter follows the time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Animation {
+    /// `ops[i]` is `Translate(amplitude · sin(speed · t))`.
+    Oscillate {
+        /// Instruction index.
+        op: usize,
+        /// Amplitude per axis.
+        amplitude: Vec3,
+        /// Angular speed.
+        speed: f32,
+    },
+    /// `ops[i]` is a `Wobble` with `phase = speed · t`.
+    Wobble {
+        /// Instruction index.
+        op: usize,
+        /// Phase speed per axis.
+        speed: Vec3,
+    },
+}
+
+/// A compiled shape tree; implements [`Sdf`] with materials.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Program {
+    /// The instructions in evaluation order.
+    pub ops: Vec<Op>,
+    /// The time-dependent instructions.
+    pub animations: Vec<Animation>,
+    /// Animation time last set.
+    pub time: f32,
+}
+
+impl Program {
+    /// Set the animation time: rewrites the time-dependent instructions' parameters.
+    pub fn set_time(&mut self, t: f32) {
+        self.time = t;
+        for a in &self.animations {
+            match *a {
+                Animation::Oscillate {
+                    op,
+                    amplitude,
+                    speed,
+                } => self.ops[op] = Op::Translate(amplitude * (speed * t).sin()),
+                Animation::Wobble { op, speed } => {
+                    if let Op::Wobble { phase, .. } = &mut self.ops[op] {
+                        *phase = Vec3::new(speed.x * t, speed.y * t, speed.z * t);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The most stack entries an evaluation uses (values, points); the compiler keeps both
+    /// within [`STACK`].
+    #[must_use]
+    pub fn stack_depth(&self) -> (usize, usize) {
+        let (mut v, mut pts, mut vmax, mut pmax) = (0usize, 0usize, 0usize, 0usize);
+        for op in &self.ops {
+            match op {
+                Op::Leaf(..) => v += 1,
+                Op::Combine(_) => v = v.saturating_sub(1),
+                Op::Translate(_)
+                | Op::Rotate(_)
+                | Op::Scale(_)
+                | Op::Repeat(_)
+                | Op::RepeatLimited(..) => pts += 1,
+                Op::PopPoint => pts = pts.saturating_sub(1),
+                // The bound's value is popped on the path that evaluates the subtree.
+                Op::Bound { .. } => v = v.saturating_sub(1),
+                _ => {}
+            }
+            vmax = vmax.max(v);
+            pmax = pmax.max(pts);
+        }
+        (vmax, pmax)
+    }
+
+    /// Evaluate at `p`: distance and material.
+    #[inline]
+    #[must_use]
+    pub fn eval(&self, p0: Vec3) -> Sample {
+        let mut values = [Sample::new(f32::INFINITY, 0); STACK];
+        let mut points = [Vec3::ZERO; STACK];
+        let (mut vs, mut ps) = (0usize, 0usize);
+        let mut p = p0;
+        let ops = &self.ops[..];
+        let mut pc = 0;
+        while let Some(op) = ops.get(pc) {
+            pc += 1;
+            match *op {
+                Op::Leaf(prim, m) => {
+                    values[vs & MASK] = Sample::new(prim.distance(p), m);
+                    vs += 1;
+                }
+                Op::LeafUnion(prim, m) => {
+                    let top = &mut values[vs.wrapping_sub(1) & MASK];
+                    *top = top.union(Sample::new(prim.distance(p), m));
+                }
+                Op::Combine(c) => {
+                    vs -= 1;
+                    let b = values[vs & MASK];
+                    let a = &mut values[vs.wrapping_sub(1) & MASK];
+                    *a = c.apply(*a, b);
+                }
+                Op::Negate => {
+                    let top = &mut values[vs.wrapping_sub(1) & MASK];
+                    top.distance = -top.distance;
+                }
+                Op::Offset(r) => values[vs.wrapping_sub(1) & MASK].distance -= r,
+                Op::MulDist(s) => values[vs.wrapping_sub(1) & MASK].distance *= s,
+                Op::Translate(v) => {
+                    points[ps & MASK] = p;
+                    ps += 1;
+                    p -= v;
+                }
+                Op::Rotate(m) => {
+                    points[ps & MASK] = p;
+                    ps += 1;
+                    p = m * p;
+                }
+                Op::Scale(inv) => {
+                    points[ps & MASK] = p;
+                    ps += 1;
+                    p *= inv;
+                }
+                Op::Repeat(period) => {
+                    points[ps & MASK] = p;
+                    ps += 1;
+                    p = op_repeat(p, period);
+                }
+                Op::RepeatLimited(period, limit) => {
+                    points[ps & MASK] = p;
+                    ps += 1;
+                    p = op_repeat_limited(p, period, limit);
+                }
+                Op::PopPoint => {
+                    ps -= 1;
+                    p = points[ps & MASK];
+                }
+                Op::Wobble {
+                    amp,
+                    freq,
+                    phase,
+                    lipschitz,
+                } => {
+                    let w = amp
+                        * (freq * p.x + phase.x).sin()
+                        * (freq * p.y + phase.y).sin()
+                        * (freq * p.z + phase.z).sin();
+                    let top = &mut values[vs.wrapping_sub(1) & MASK];
+                    top.distance = (top.distance + w) / lipschitz;
+                }
+                Op::Bound { margin, skip } => {
+                    if values[vs.wrapping_sub(1) & MASK].distance > margin {
+                        pc = skip as usize;
+                    } else {
+                        vs -= 1;
+                    }
+                }
+            }
+        }
+        values[0]
+    }
+}
+
+impl Sdf for Program {
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        self.eval(p).distance
+    }
+
+    #[inline]
+    fn sample(&self, p: Vec3) -> Sample {
+        self.eval(p)
+    }
+}
