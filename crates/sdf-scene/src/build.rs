@@ -168,6 +168,7 @@ pub fn build(def: &FileDef) -> R<SceneFile> {
         ops: c.ops,
         animations: c.animations,
         time: 0.0,
+        small: false,
     };
     let (values, points) = sdf.stack_depth();
     if values > STACK || points > STACK {
@@ -178,6 +179,8 @@ pub fn build(def: &FileDef) -> R<SceneFile> {
             ),
         );
     }
+    // The top of the value stack stays in a register; the array holds the rest and a dummy.
+    sdf.small = values <= 4 && points <= 4;
     sdf.set_time(0.0);
     let scene = Scene {
         sdf,
@@ -461,8 +464,8 @@ impl Compiler<'_> {
 
     fn combine(&mut self, c: Combine) {
         if c == Combine::Union && self.ops.len() != self.no_merge_at {
-            if let Some(Op::Leaf(prim, m)) = self.ops.last().copied() {
-                *self.ops.last_mut().expect("just read") = Op::LeafUnion(prim, m);
+            if let Some(op) = self.ops.last().and_then(|op| op.into_union()) {
+                *self.ops.last_mut().expect("just read") = op;
                 return;
             }
         }
@@ -667,7 +670,7 @@ impl Compiler<'_> {
         match self.prim(n, path, offset)? {
             Some((prim, material)) => {
                 let m = self.material(path, &material, inherited)?;
-                self.ops.push(Op::Leaf(prim, m));
+                self.ops.push(prim.op(m, false));
                 Ok(true)
             }
             None => Ok(false),

@@ -25,7 +25,6 @@ use sdf_core::{MaterialId, Sample, Sdf};
 
 /// Capacity of each evaluation stack; the compiler rejects trees that would need more.
 pub const STACK: usize = 32;
-const MASK: usize = STACK - 1;
 
 /// A primitive shape with its centre folded in (`c`: evaluate at `p - c`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,7 +58,7 @@ pub enum Prim {
 }
 
 impl Prim {
-    /// Distance from `p`.
+    /// Distance from `p` (the evaluator inlines the same calls per instruction).
     #[inline(always)]
     #[must_use]
     pub fn distance(&self, p: Vec3) -> f32 {
@@ -143,13 +142,92 @@ impl Combine {
     }
 }
 
-/// One instruction.
+/// One instruction. A primitive pushes its sample, or with `u` unions it into the top.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(missing_docs)] // the primitives' fields are those of `Prim`; `m` material, `u` union
 pub enum Op {
-    /// Push the primitive's sample.
-    Leaf(Prim, MaterialId),
-    /// Union the primitive's sample into the top of the stack.
-    LeafUnion(Prim, MaterialId),
+    Plane {
+        h: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    PlaneNormal {
+        n: Vec3,
+        offset: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Sphere {
+        c: Vec3,
+        r: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Box {
+        c: Vec3,
+        b: Vec3,
+        m: MaterialId,
+        u: bool,
+    },
+    RoundBox {
+        c: Vec3,
+        b: Vec3,
+        r: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Torus {
+        c: Vec3,
+        major: f32,
+        minor: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Capsule {
+        a: Vec3,
+        b: Vec3,
+        r: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Cylinder {
+        c: Vec3,
+        r: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    CappedCylinder {
+        c: Vec3,
+        r: f32,
+        h: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Cone {
+        c: Vec3,
+        r: f32,
+        h: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    Ellipsoid {
+        c: Vec3,
+        r: Vec3,
+        m: MaterialId,
+        u: bool,
+    },
+    Octahedron {
+        c: Vec3,
+        s: f32,
+        m: MaterialId,
+        u: bool,
+    },
+    HexPrism {
+        c: Vec3,
+        h: Vec2,
+        m: MaterialId,
+        u: bool,
+    },
     /// Pop the top, combine it into the new top.
     Combine(Combine),
     /// Negate the top distance (complement).
@@ -191,6 +269,85 @@ pub enum Op {
     },
 }
 
+impl Prim {
+    /// The instruction that pushes this primitive with material `m` (or unions it into the
+    /// top, with `u`).
+    #[must_use]
+    pub fn op(self, m: MaterialId, u: bool) -> Op {
+        match self {
+            Prim::Plane { h } => Op::Plane { h, m, u },
+            Prim::PlaneNormal { n, offset } => Op::PlaneNormal { n, offset, m, u },
+            Prim::Sphere { c, r } => Op::Sphere { c, r, m, u },
+            Prim::Box { c, b } => Op::Box { c, b, m, u },
+            Prim::RoundBox { c, b, r } => Op::RoundBox { c, b, r, m, u },
+            Prim::Torus { c, major, minor } => Op::Torus {
+                c,
+                major,
+                minor,
+                m,
+                u,
+            },
+            Prim::Capsule { a, b, r } => Op::Capsule { a, b, r, m, u },
+            Prim::Cylinder { c, r } => Op::Cylinder { c, r, m, u },
+            Prim::CappedCylinder { c, r, h } => Op::CappedCylinder { c, r, h, m, u },
+            Prim::Cone { c, r, h } => Op::Cone { c, r, h, m, u },
+            Prim::Ellipsoid { c, r } => Op::Ellipsoid { c, r, m, u },
+            Prim::Octahedron { c, s } => Op::Octahedron { c, s, m, u },
+            Prim::HexPrism { c, h } => Op::HexPrism { c, h, m, u },
+        }
+    }
+}
+
+impl Op {
+    /// For a primitive that pushes: the same primitive unioning into the top instead.
+    #[must_use]
+    pub fn into_union(self) -> Option<Op> {
+        let mut op = self;
+        match &mut op {
+            Op::Plane { u, .. }
+            | Op::PlaneNormal { u, .. }
+            | Op::Sphere { u, .. }
+            | Op::Box { u, .. }
+            | Op::RoundBox { u, .. }
+            | Op::Torus { u, .. }
+            | Op::Capsule { u, .. }
+            | Op::Cylinder { u, .. }
+            | Op::CappedCylinder { u, .. }
+            | Op::Cone { u, .. }
+            | Op::Ellipsoid { u, .. }
+            | Op::Octahedron { u, .. }
+            | Op::HexPrism { u, .. }
+                if !*u =>
+            {
+                *u = true;
+                Some(op)
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether this is a primitive (pushing when `u` is false).
+    #[must_use]
+    fn pushes(&self) -> Option<bool> {
+        match *self {
+            Op::Plane { u, .. }
+            | Op::PlaneNormal { u, .. }
+            | Op::Sphere { u, .. }
+            | Op::Box { u, .. }
+            | Op::RoundBox { u, .. }
+            | Op::Torus { u, .. }
+            | Op::Capsule { u, .. }
+            | Op::Cylinder { u, .. }
+            | Op::CappedCylinder { u, .. }
+            | Op::Cone { u, .. }
+            | Op::Ellipsoid { u, .. }
+            | Op::Octahedron { u, .. }
+            | Op::HexPrism { u, .. } => Some(!u),
+            _ => None,
+        }
+    }
+}
+
 /// A time-dependent instruction and how its parameter follows the time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Animation {
@@ -221,6 +378,8 @@ pub struct Program {
     pub animations: Vec<Animation>,
     /// Animation time last set.
     pub time: f32,
+    /// Whether both stacks fit in 4 entries (the evaluator then uses 4-entry stacks).
+    pub small: bool,
 }
 
 impl Program {
@@ -250,7 +409,6 @@ impl Program {
         let (mut v, mut pts, mut vmax, mut pmax) = (0usize, 0usize, 0usize, 0usize);
         for op in &self.ops {
             match op {
-                Op::Leaf(..) => v += 1,
                 Op::Combine(_) => v = v.saturating_sub(1),
                 Op::Translate(_)
                 | Op::Rotate(_)
@@ -260,7 +418,11 @@ impl Program {
                 Op::PopPoint => pts = pts.saturating_sub(1),
                 // The bound's value is popped on the path that evaluates the subtree.
                 Op::Bound { .. } => v = v.saturating_sub(1),
-                _ => {}
+                other => {
+                    if other.pushes() == Some(true) {
+                        v += 1;
+                    }
+                }
             }
             vmax = vmax.max(v);
             pmax = pmax.max(pts);
@@ -271,64 +433,99 @@ impl Program {
     /// Evaluate at `p`: distance and material.
     #[inline]
     #[must_use]
-    pub fn eval(&self, p0: Vec3) -> Sample {
-        let mut values = [Sample::new(f32::INFINITY, 0); STACK];
-        let mut points = [Vec3::ZERO; STACK];
+    pub fn eval(&self, p: Vec3) -> Sample {
+        // The smallest stacks that fit: zeroing them is part of every evaluation.
+        if self.small {
+            self.run::<4>(p)
+        } else {
+            self.run::<STACK>(p)
+        }
+    }
+
+    /// The interpreter with stacks of `N` entries (a power of two, at least the program's
+    /// depth). The top of the value stack lives in `acc`; `values` holds the entries below it.
+    #[inline(always)]
+    fn run<const N: usize>(&self, p0: Vec3) -> Sample {
+        let mut values = [Sample::new(f32::INFINITY, 0); N];
+        let mut points = [Vec3::ZERO; N];
         let (mut vs, mut ps) = (0usize, 0usize);
+        let mut acc = Sample::new(f32::INFINITY, 0);
         let mut p = p0;
         let ops = &self.ops[..];
         let mut pc = 0;
         while let Some(op) = ops.get(pc) {
             pc += 1;
-            match *op {
-                Op::Leaf(prim, m) => {
-                    values[vs & MASK] = Sample::new(prim.distance(p), m);
-                    vs += 1;
-                }
-                Op::LeafUnion(prim, m) => {
-                    let top = &mut values[vs.wrapping_sub(1) & MASK];
-                    *top = top.union(Sample::new(prim.distance(p), m));
-                }
+            let (d, m, u) = match *op {
+                Op::Plane { h, m, u } => (sd_plane(p, h), m, u),
+                Op::PlaneNormal { n, offset, m, u } => (sd_plane_normal(p, n, offset), m, u),
+                Op::Sphere { c, r, m, u } => (sd_sphere(p - c, r), m, u),
+                Op::Box { c, b, m, u } => (sd_box(p - c, b), m, u),
+                Op::RoundBox { c, b, r, m, u } => (sd_round_box(p - c, b, r), m, u),
+                Op::Torus {
+                    c,
+                    major,
+                    minor,
+                    m,
+                    u,
+                } => (sd_torus(p - c, major, minor), m, u),
+                Op::Capsule { a, b, r, m, u } => (sd_capsule(p, a, b, r), m, u),
+                Op::Cylinder { c, r, m, u } => (sd_cylinder(p - c, r), m, u),
+                Op::CappedCylinder { c, r, h, m, u } => (sd_capped_cylinder(p - c, r, h), m, u),
+                Op::Cone { c, r, h, m, u } => (sd_cone(p - c, r, h), m, u),
+                Op::Ellipsoid { c, r, m, u } => (sd_ellipsoid(p - c, r), m, u),
+                Op::Octahedron { c, s, m, u } => (sd_octahedron(p - c, s), m, u),
+                Op::HexPrism { c, h, m, u } => (sd_hex_prism(p - c, h), m, u),
                 Op::Combine(c) => {
-                    vs -= 1;
-                    let b = values[vs & MASK];
-                    let a = &mut values[vs.wrapping_sub(1) & MASK];
-                    *a = c.apply(*a, b);
+                    vs = vs.wrapping_sub(1);
+                    acc = c.apply(values[vs & (N - 1)], acc);
+                    continue;
                 }
                 Op::Negate => {
-                    let top = &mut values[vs.wrapping_sub(1) & MASK];
-                    top.distance = -top.distance;
+                    acc.distance = -acc.distance;
+                    continue;
                 }
-                Op::Offset(r) => values[vs.wrapping_sub(1) & MASK].distance -= r,
-                Op::MulDist(s) => values[vs.wrapping_sub(1) & MASK].distance *= s,
+                Op::Offset(r) => {
+                    acc.distance -= r;
+                    continue;
+                }
+                Op::MulDist(s) => {
+                    acc.distance *= s;
+                    continue;
+                }
                 Op::Translate(v) => {
-                    points[ps & MASK] = p;
+                    points[ps & (N - 1)] = p;
                     ps += 1;
                     p -= v;
+                    continue;
                 }
-                Op::Rotate(m) => {
-                    points[ps & MASK] = p;
+                Op::Rotate(r) => {
+                    points[ps & (N - 1)] = p;
                     ps += 1;
-                    p = m * p;
+                    p = r * p;
+                    continue;
                 }
                 Op::Scale(inv) => {
-                    points[ps & MASK] = p;
+                    points[ps & (N - 1)] = p;
                     ps += 1;
                     p *= inv;
+                    continue;
                 }
                 Op::Repeat(period) => {
-                    points[ps & MASK] = p;
+                    points[ps & (N - 1)] = p;
                     ps += 1;
                     p = op_repeat(p, period);
+                    continue;
                 }
                 Op::RepeatLimited(period, limit) => {
-                    points[ps & MASK] = p;
+                    points[ps & (N - 1)] = p;
                     ps += 1;
                     p = op_repeat_limited(p, period, limit);
+                    continue;
                 }
                 Op::PopPoint => {
-                    ps -= 1;
-                    p = points[ps & MASK];
+                    ps = ps.wrapping_sub(1);
+                    p = points[ps & (N - 1)];
+                    continue;
                 }
                 Op::Wobble {
                     amp,
@@ -340,19 +537,29 @@ impl Program {
                         * (freq * p.x + phase.x).sin()
                         * (freq * p.y + phase.y).sin()
                         * (freq * p.z + phase.z).sin();
-                    let top = &mut values[vs.wrapping_sub(1) & MASK];
-                    top.distance = (top.distance + w) / lipschitz;
+                    acc.distance = (acc.distance + w) / lipschitz;
+                    continue;
                 }
                 Op::Bound { margin, skip } => {
-                    if values[vs.wrapping_sub(1) & MASK].distance > margin {
+                    if acc.distance > margin {
                         pc = skip as usize;
                     } else {
-                        vs -= 1;
+                        vs = vs.wrapping_sub(1);
+                        acc = values[vs & (N - 1)];
                     }
+                    continue;
                 }
+            };
+            let s = Sample::new(d, m);
+            if u {
+                acc = acc.union(s);
+            } else {
+                values[vs & (N - 1)] = acc;
+                vs += 1;
+                acc = s;
             }
         }
-        values[0]
+        acc
     }
 }
 
