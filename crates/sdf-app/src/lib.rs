@@ -80,6 +80,13 @@ pub trait Chapter {
     fn march_settings(&mut self) -> Option<&mut sdf_core::MarchSettings> {
         None
     }
+
+    /// Asked once per window-loop pass: whether the chapter has something new to show even
+    /// though nothing the runtime knows of changed (a scene file was saved, say). The default
+    /// is `false`: a paused, untouched chapter is not re-rendered.
+    fn wants_redraw(&mut self) -> bool {
+        false
+    }
 }
 
 /// Run a chapter as its flags say: one headless frame to `--png`, or the window.

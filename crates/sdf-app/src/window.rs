@@ -162,6 +162,9 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
         } else {
             last_mouse = None;
         }
+        if chapter.wants_redraw() {
+            dirty = true;
+        }
         if !dirty {
             std::thread::sleep(Duration::from_millis(10));
             window.update();

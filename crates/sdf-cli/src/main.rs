@@ -6,7 +6,9 @@
 mod accuracy;
 mod bench;
 mod plot;
+mod render;
 mod trace;
+mod view;
 
 use std::process::ExitCode;
 
@@ -28,6 +30,10 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Sweep march methods and epsilons over scenes: time, evaluations and error vs a reference.
     Accuracy(accuracy::AccuracyArgs),
+    /// Open a scene file (RON) in a window and reload it whenever it is saved.
+    View(view::ViewArgs),
+    /// Render a scene file (RON) headless to a PNG.
+    Render(render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +42,8 @@ fn main() -> ExitCode {
         Command::Trace(args) => trace::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Accuracy(args) => accuracy::run(&args),
+        Command::View(args) => view::run(&args),
+        Command::Render(args) => render::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -89,15 +89,23 @@ fn compare<S: Sdf>(c: &mut Criterion, name: &str, rel: &str, code: &Scene<S>) {
         b.iter(|| render_scene(&mut frame, &file.scene, false))
     });
     let (e_code, e_file) = min_ms_pair(
-        || drop(black_box(march_all(&code.sdf, &rays, &m))),
-        || drop(black_box(march_all(&file.scene.sdf, &rays, &m))),
+        || {
+            black_box(march_all(&code.sdf, &rays, &m));
+        },
+        || {
+            black_box(march_all(&file.scene.sdf, &rays, &m));
+        },
         31,
     );
     let mut frame2 = Frame::new(W, H);
     let (f_code, f_file) = pool.install(|| {
         min_ms_pair(
-            || drop(render_scene(&mut frame, code, false)),
-            || drop(render_scene(&mut frame2, &file.scene, false)),
+            || {
+                black_box(render_scene(&mut frame, code, false));
+            },
+            || {
+                black_box(render_scene(&mut frame2, &file.scene, false));
+            },
             7,
         )
     });
