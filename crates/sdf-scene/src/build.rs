@@ -168,7 +168,7 @@ pub fn build(def: &FileDef) -> R<SceneFile> {
         ops: c.ops,
         animations: c.animations,
         time: 0.0,
-        small: false,
+        stack: STACK,
     };
     let (values, points) = sdf.stack_depth();
     if values > STACK || points > STACK {
@@ -180,7 +180,11 @@ pub fn build(def: &FileDef) -> R<SceneFile> {
         );
     }
     // The top of the value stack stays in a register; the array holds the rest and a dummy.
-    sdf.small = values <= 4 && points <= 4;
+    sdf.stack = match values.max(points) {
+        0..=4 => 4,
+        5..=8 => 8,
+        _ => STACK,
+    };
     sdf.set_time(0.0);
     let scene = Scene {
         sdf,
@@ -466,6 +470,10 @@ impl Compiler<'_> {
         if c == Combine::Union && self.ops.len() != self.no_merge_at {
             if let Some(op) = self.ops.last().and_then(|op| op.into_union()) {
                 *self.ops.last_mut().expect("just read") = op;
+                return;
+            }
+            if self.ops.last() == Some(&Op::PopPoint) {
+                *self.ops.last_mut().expect("just read") = Op::PopUnion;
                 return;
             }
         }

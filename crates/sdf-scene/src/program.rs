@@ -248,6 +248,8 @@ pub enum Op {
     RepeatLimited(Vec3, Vec3),
     /// Restore the saved point.
     PopPoint,
+    /// Restore the saved point, then pop the top and union it into the new top.
+    PopUnion,
     /// Add the wobble at the current point to the top distance and divide by its Lipschitz
     /// bound: `(d + amp · Π sin(freq · p_i + phase_i)) / lipschitz`.
     Wobble {
@@ -378,8 +380,9 @@ pub struct Program {
     pub animations: Vec<Animation>,
     /// Animation time last set.
     pub time: f32,
-    /// Whether both stacks fit in 4 entries (the evaluator then uses 4-entry stacks).
-    pub small: bool,
+    /// Entries each evaluation stack needs, rounded up to 4, 8 or [`STACK`]: the evaluator
+    /// zeroes only that many.
+    pub stack: usize,
 }
 
 impl Program {
@@ -416,6 +419,10 @@ impl Program {
                 | Op::Repeat(_)
                 | Op::RepeatLimited(..) => pts += 1,
                 Op::PopPoint => pts = pts.saturating_sub(1),
+                Op::PopUnion => {
+                    pts = pts.saturating_sub(1);
+                    v = v.saturating_sub(1);
+                }
                 // The bound's value is popped on the path that evaluates the subtree.
                 Op::Bound { .. } => v = v.saturating_sub(1),
                 other => {
@@ -434,22 +441,33 @@ impl Program {
     #[inline]
     #[must_use]
     pub fn eval(&self, p: Vec3) -> Sample {
-        // The smallest stacks that fit: zeroing them is part of every evaluation.
-        if self.small {
-            self.run::<4>(p)
-        } else {
-            self.run::<STACK>(p)
+        match self.stack {
+            4 => self.run::<4, Sample>(p),
+            8 => self.run::<8, Sample>(p),
+            _ => self.run::<STACK, Sample>(p),
+        }
+    }
+
+    /// Evaluate at `p`: the distance alone (no material bookkeeping; the same distance as
+    /// [`Self::eval`]).
+    #[inline]
+    #[must_use]
+    pub fn eval_distance(&self, p: Vec3) -> f32 {
+        match self.stack {
+            4 => self.run::<4, f32>(p),
+            8 => self.run::<8, f32>(p),
+            _ => self.run::<STACK, f32>(p),
         }
     }
 
     /// The interpreter with stacks of `N` entries (a power of two, at least the program's
     /// depth). The top of the value stack lives in `acc`; `values` holds the entries below it.
     #[inline(always)]
-    fn run<const N: usize>(&self, p0: Vec3) -> Sample {
-        let mut values = [Sample::new(f32::INFINITY, 0); N];
+    fn run<const N: usize, V: Value>(&self, p0: Vec3) -> V {
+        let mut values = [V::EMPTY; N];
         let mut points = [Vec3::ZERO; N];
         let (mut vs, mut ps) = (0usize, 0usize);
-        let mut acc = Sample::new(f32::INFINITY, 0);
+        let mut acc = V::EMPTY;
         let mut p = p0;
         let ops = &self.ops[..];
         let mut pc = 0;
@@ -477,19 +495,19 @@ impl Program {
                 Op::HexPrism { c, h, m, u } => (sd_hex_prism(p - c, h), m, u),
                 Op::Combine(c) => {
                     vs = vs.wrapping_sub(1);
-                    acc = c.apply(values[vs & (N - 1)], acc);
+                    acc = V::combine(c, values[vs & (N - 1)], acc);
                     continue;
                 }
                 Op::Negate => {
-                    acc.distance = -acc.distance;
+                    acc.set(-acc.d());
                     continue;
                 }
                 Op::Offset(r) => {
-                    acc.distance -= r;
+                    acc.set(acc.d() - r);
                     continue;
                 }
                 Op::MulDist(s) => {
-                    acc.distance *= s;
+                    acc.set(acc.d() * s);
                     continue;
                 }
                 Op::Translate(v) => {
@@ -527,6 +545,13 @@ impl Program {
                     p = points[ps & (N - 1)];
                     continue;
                 }
+                Op::PopUnion => {
+                    ps = ps.wrapping_sub(1);
+                    p = points[ps & (N - 1)];
+                    vs = vs.wrapping_sub(1);
+                    acc = values[vs & (N - 1)].union(acc);
+                    continue;
+                }
                 Op::Wobble {
                     amp,
                     freq,
@@ -537,11 +562,11 @@ impl Program {
                         * (freq * p.x + phase.x).sin()
                         * (freq * p.y + phase.y).sin()
                         * (freq * p.z + phase.z).sin();
-                    acc.distance = (acc.distance + w) / lipschitz;
+                    acc.set((acc.d() + w) / lipschitz);
                     continue;
                 }
                 Op::Bound { margin, skip } => {
-                    if acc.distance > margin {
+                    if acc.d() > margin {
                         pc = skip as usize;
                     } else {
                         vs = vs.wrapping_sub(1);
@@ -550,7 +575,7 @@ impl Program {
                     continue;
                 }
             };
-            let s = Sample::new(d, m);
+            let s = V::new(d, m);
             if u {
                 acc = acc.union(s);
             } else {
@@ -563,10 +588,92 @@ impl Program {
     }
 }
 
+/// What the value stack holds: a [`Sample`] (distance and material) or a bare distance.
+/// Both follow the same choices, so they give the same distance.
+trait Value: Copy {
+    const EMPTY: Self;
+    fn new(d: f32, m: MaterialId) -> Self;
+    fn d(&self) -> f32;
+    fn set(&mut self, d: f32);
+    fn union(self, other: Self) -> Self;
+    fn combine(c: Combine, a: Self, b: Self) -> Self;
+}
+
+impl Value for Sample {
+    const EMPTY: Sample = Sample::new(f32::INFINITY, 0);
+    #[inline(always)]
+    fn new(d: f32, m: MaterialId) -> Sample {
+        Sample::new(d, m)
+    }
+    #[inline(always)]
+    fn d(&self) -> f32 {
+        self.distance
+    }
+    #[inline(always)]
+    fn set(&mut self, d: f32) {
+        self.distance = d;
+    }
+    #[inline(always)]
+    fn union(self, other: Sample) -> Sample {
+        Sample::union(self, other)
+    }
+    #[inline(always)]
+    fn combine(c: Combine, a: Sample, b: Sample) -> Sample {
+        c.apply(a, b)
+    }
+}
+
+impl Value for f32 {
+    const EMPTY: f32 = f32::INFINITY;
+    #[inline(always)]
+    fn new(d: f32, _m: MaterialId) -> f32 {
+        d
+    }
+    #[inline(always)]
+    fn d(&self) -> f32 {
+        *self
+    }
+    #[inline(always)]
+    fn set(&mut self, d: f32) {
+        *self = d;
+    }
+    #[inline(always)]
+    fn union(self, other: f32) -> f32 {
+        if other < self {
+            other
+        } else {
+            self
+        }
+    }
+    #[inline(always)]
+    fn combine(c: Combine, a: f32, b: f32) -> f32 {
+        match c {
+            Combine::Union => a.union(b),
+            Combine::Intersect => {
+                if a >= b {
+                    a
+                } else {
+                    b
+                }
+            }
+            Combine::Subtract => {
+                if a >= -b {
+                    a
+                } else {
+                    -b
+                }
+            }
+            Combine::SmoothUnion(kind, k) => op_smooth_union_with(kind, a, b, k),
+            Combine::SmoothIntersect(kind, k) => op_smooth_intersect_with(kind, a, b, k),
+            Combine::SmoothSubtract(kind, k) => op_smooth_subtract_with(kind, a, b, k),
+        }
+    }
+}
+
 impl Sdf for Program {
     #[inline]
     fn distance(&self, p: Vec3) -> f32 {
-        self.eval(p).distance
+        self.eval_distance(p)
     }
 
     #[inline]

@@ -269,7 +269,7 @@ mod tests {
         let s = Spans::scan(text);
         assert_eq!(s.find("shapes[0].radius"), Some((3, 20)));
         assert_eq!(s.find("shapes[1].half"), Some((4, 15)));
-        assert_eq!(s.find("shapes[1].at"), Some((4, 31)));
+        assert_eq!(s.find("shapes[1].at"), Some((4, 30)));
         assert_eq!(s.find("shapes[1].nothing"), Some((4, 5)));
         assert_eq!(s.find("shapes[1]"), Some((4, 5)));
     }

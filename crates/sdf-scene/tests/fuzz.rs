@@ -30,7 +30,10 @@ fn check(text: &str) {
             for i in 0..64 {
                 let a = i as f32 * 0.7;
                 let p = Vec3::new(4.0 * a.sin(), 2.0 + 2.0 * a.cos(), 3.0 * (0.3 * a).sin());
-                assert!(!sdf.distance(p).is_nan(), "NaN at {p} for\n{text}");
+                let d = sdf.distance(p);
+                assert!(!d.is_nan(), "NaN at {p} for\n{text}");
+                // The distance-only path and the material path agree to the bit.
+                assert_eq!(d.to_bits(), sdf.sample(p).distance.to_bits(), "at {p}");
             }
         }
     }
