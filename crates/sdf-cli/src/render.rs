@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use sdf_app::CommonArgs;
 
-use crate::view::{headless, FileScene};
+use crate::view::{headless, with_resolution, FileScene};
 
 /// Flags of `sdf render`.
 #[derive(Args, Debug)]
@@ -24,11 +24,12 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         return Err("sdf render needs --png OUT (for a window use `sdf view FILE`)".into());
     };
     let mut scene = FileScene::load(&args.file)?;
-    if let Some(n) = args.common.threads {
+    let common = with_resolution(&args.common, &scene);
+    if let Some(n) = common.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(usize::from(n))
             .build_global()
             .map_err(|e| format!("cannot set up {n} render threads: {e}"))?;
     }
-    headless(&mut scene, &args.common, png)
+    headless(&mut scene, &common, png)
 }

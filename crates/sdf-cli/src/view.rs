@@ -207,18 +207,42 @@ pub fn headless(scene: &mut FileScene, common: &CommonArgs, png: &Path) -> Resul
     Ok(())
 }
 
+/// The flags with the file's `resolution` where the command line gave no `--width` /
+/// `--height` (a window keeps the size it opened with across reloads).
+#[must_use]
+pub fn with_resolution(common: &CommonArgs, scene: &FileScene) -> CommonArgs {
+    let given = |flag: &str| {
+        std::env::args_os().any(|a| {
+            a.to_str()
+                .is_some_and(|a| a == flag || a.starts_with(&format!("{flag}=")))
+        })
+    };
+    let mut c = common.clone();
+    if let Some((w, h)) = scene.file.resolution {
+        if !given("--width") {
+            c.width = w;
+        }
+        if !given("--height") {
+            c.height = h;
+        }
+    }
+    c
+}
+
 /// `sdf view`: the window (or, with `--png`, one headless frame).
 pub fn run(args: &ViewArgs) -> Result<(), String> {
     args.common.validate()?;
     let mut scene = FileScene::load(&args.file)?;
-    threads(&args.common)?;
-    match &args.common.png {
-        Some(png) => headless(&mut scene, &args.common, png),
+    let common = with_resolution(&args.common, &scene);
+    common.validate()?;
+    threads(&common)?;
+    match &common.png {
+        Some(png) => headless(&mut scene, &common, png),
         None => {
             if let Err(e) = scene.watch() {
                 eprintln!("warning: {e}; live reload is off");
             }
-            sdf_app::window::run_window(&mut scene, &args.common)
+            sdf_app::window::run_window(&mut scene, &common)
         }
     }
 }

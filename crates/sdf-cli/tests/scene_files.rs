@@ -120,6 +120,28 @@ fn render_with_stats_and_time_flags() {
 }
 
 #[test]
+fn the_files_resolution_applies_unless_the_flags_say_otherwise() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(scene("chapters/02-3d/scenes/basic-objects.ron"))
+        .unwrap()
+        .replace("    shapes: [", "    resolution: (64, 48),\n    shapes: [");
+    let file = dir.path().join("small.ron");
+    std::fs::write(&file, text).unwrap();
+    let png = dir.path().join("small.png");
+    let f = file.to_str().unwrap();
+    assert!(run(&["render", f, "--png", png.to_str().unwrap()])
+        .status
+        .success());
+    assert_eq!(image::open(&png).unwrap().to_rgb8().dimensions(), (64, 48));
+    assert!(
+        run(&["render", f, "--png", png.to_str().unwrap(), "--width", "80"])
+            .status
+            .success()
+    );
+    assert_eq!(image::open(&png).unwrap().to_rgb8().dimensions(), (80, 48));
+}
+
+#[test]
 fn bad_files_exit_2_with_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("never.png");

@@ -41,6 +41,8 @@ pub struct SceneFile {
     pub orbit: OrbitCamera,
     /// Material names by id (`material_names[0]` is `default`).
     pub material_names: Vec<String>,
+    /// The image size the file asks for, if any (checked against the limits).
+    pub resolution: Option<(u32, u32)>,
 }
 
 /// Parse, check and compile the scene file `text`.

@@ -281,3 +281,19 @@ fn camera_lights_and_effects_are_checked() {
         "must be in",
     );
 }
+
+#[test]
+fn resolution_must_fit_in_memory() {
+    let ok = parse(&file("resolution: (320, 180),", "Sphere(radius: 1)")).unwrap();
+    assert_eq!(ok.resolution, Some((320, 180)));
+    assert_error(
+        &file("resolution: (0, 180),", "Sphere(radius: 1)"),
+        "resolution[0]",
+        "1..=16384 pixels, got 0",
+    );
+    assert_error(
+        &file("resolution: (16384, 8193),", "Sphere(radius: 1)"),
+        "resolution",
+        "more than the limit of 67108864 (64 Mpixel)",
+    );
+}

@@ -122,7 +122,33 @@ pub fn build(def: &FileDef) -> R<SceneFile> {
         scene,
         orbit,
         material_names: names_by_id(&names),
+        resolution: resolution(def.resolution)?,
     })
+}
+
+/// Largest image side a file may ask for (the chapters' `--width` / `--height` limit).
+pub const MAX_SIDE: u32 = 16_384;
+/// Most pixels a file may ask for (64 Mpixel: 256 MiB of frame buffer).
+pub const MAX_PIXELS: u64 = 64 * 1024 * 1024;
+
+fn resolution(r: Option<(u32, u32)>) -> R<Option<(u32, u32)>> {
+    let Some((w, h)) = r else { return Ok(None) };
+    for (i, side) in [w, h].into_iter().enumerate() {
+        if side == 0 || side > MAX_SIDE {
+            return err(
+                &format!("resolution[{i}]"),
+                format!("must be in 1..={MAX_SIDE} pixels, got {side}"),
+            );
+        }
+    }
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > MAX_PIXELS {
+        return err(
+            "resolution",
+            format!("{w}x{h} is {pixels} pixels, more than the limit of {MAX_PIXELS} (64 Mpixel)"),
+        );
+    }
+    Ok(Some((w, h)))
 }
 
 fn names_by_id(names: &HashMap<String, MaterialId>) -> Vec<String> {

@@ -38,6 +38,9 @@ pub struct FileDef {
     pub effects: EffectsDef,
     /// The shapes, united in order.
     pub shapes: Vec<Node>,
+    /// Image size `(width, height)` used when the command line gives none.
+    #[serde(default)]
+    pub resolution: Option<(u32, u32)>,
 }
 
 /// A named material.
