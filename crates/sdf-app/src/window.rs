@@ -164,6 +164,8 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
         }
         if chapter.wants_redraw() {
             dirty = true;
+            // Its title may have changed too (a reload error): refresh it with this frame.
+            last_title = Instant::now() - Duration::from_secs(1);
         }
         if !dirty {
             std::thread::sleep(Duration::from_millis(10));
