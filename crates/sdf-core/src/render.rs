@@ -338,7 +338,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
 
     /// March `ray` through the scene: through its layout when this shader marches less.
     #[inline]
-    fn trace(&self, ray: &Ray) -> MarchResult {
+    pub(crate) fn trace(&self, ray: &Ray) -> MarchResult {
         let scene = self.scene;
         match self.layout() {
             Some(layout) => march_layout(&scene.sdf, &layout, ray, &scene.march),

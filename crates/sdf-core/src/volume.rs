@@ -36,7 +36,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::counters::Counters;
-use crate::march::{march, Outcome};
+use crate::march::Outcome;
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
 use crate::procedural::{fbm3, fbm3_lipschitz};
 use crate::ray::Ray;
@@ -382,7 +382,7 @@ impl<'a, S: Sdf> VolumeShader<'a, S> {
     /// (infinity for the sky).
     fn solid(&self, ray: &Ray, c: &mut Counters) -> (Vec3, f32) {
         let scene = self.inner.scene;
-        let r = march(&scene.sdf, ray, &scene.march);
+        let r = self.inner.trace(ray);
         c.primary(&r);
         match r.outcome {
             Outcome::Hit => {}
@@ -434,6 +434,27 @@ impl<S: Sdf> PixelShader for VolumeShader<'_, S> {
 
     fn max_steps(&self) -> u32 {
         self.inner.scene.march.max_steps
+    }
+
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        c: &mut Counters,
+    ) {
+        if self.inner.scene.effects.volume.is_none() {
+            // No medium: the scene shader's own (packet) path.
+            return self.inner.shade_span(x0, y, width, height, out, steps, c);
+        }
+        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+            let before = c.primary_steps;
+            *o = self.shade(x0 + i as u32, y, width, height, c);
+            *s = (c.primary_steps - before) as u32;
+        }
     }
 }
 

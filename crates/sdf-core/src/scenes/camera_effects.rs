@@ -4,7 +4,9 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Layout};
 use crate::bloom::Bloom;
+use crate::packet::{sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::camera::{Camera, OrbitCamera};
 use crate::camera_effects::DepthOfField;
 use crate::march::MarchSettings;
@@ -141,5 +143,65 @@ impl Sdf for CameraEffectsScene {
             s = s.union(Sample::new(sd_sphere(p - c, Self::BULB_RADIUS), Self::BULB));
         }
         s
+    }
+
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        let mut d = sd_plane_x8(p, 0.0);
+        for c in Self::SPHERES {
+            d = d.fast_min(sd_sphere_x8(p - c, Self::RADIUS));
+        }
+        for c in Self::BULBS {
+            d = d.fast_min(sd_sphere_x8(p - c, Self::BULB_RADIUS));
+        }
+        d
+    }
+
+    /// The floor `y = 0` and the box around the spheres and bulbs.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let ball = |c: Vec3, r: f32| Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
+        let mut bounds = ball(Self::SPHERES[0], Self::RADIUS);
+        for c in Self::SPHERES {
+            bounds = bounds.union(ball(c, Self::RADIUS));
+        }
+        for c in Self::BULBS {
+            bounds = bounds.union(ball(c, Self::BULB_RADIUS));
+        }
+        Some(Layout {
+            floor: Some(0.0),
+            bounds: bounds.grown(0.01),
+        })
+    }
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+    use crate::accel::{layout_violation, Aabb};
+    use crate::packet::Vec3x8;
+
+    #[test]
+    fn layout_bounds_and_packet_distance_equals_scalar() {
+        let scene = CameraEffectsScene;
+        let layout = scene.layout().unwrap();
+        let region = Aabb::new(Vec3::new(-8.0, -1.0, -6.0), Vec3::new(8.0, 8.0, 12.0));
+        assert_eq!(layout_violation(&scene, &layout, region, 200_000, 1.0), None);
+        let mut seed = 23u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32
+        };
+        for _ in 0..3000 {
+            let p: [Vec3; 8] = std::array::from_fn(|_| {
+                Vec3::new(rnd() * 10.0 - 5.0, rnd() * 6.0 - 0.5, rnd() * 12.0 - 3.0)
+            });
+            let got = scene.distance_x8(Vec3x8::from_lanes(&p)).to_array();
+            for i in 0..8 {
+                assert_eq!(got[i].to_bits(), scene.distance(p[i]).to_bits(), "{}", p[i]);
+            }
+        }
     }
 }

@@ -3,7 +3,9 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
+use crate::packet::{sd_box_x8, sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::primitives::{sd_box, sd_plane, sd_sphere};
@@ -123,5 +125,58 @@ impl Sdf for CloudsScene {
                 sd_sphere(p - Self::BALL_CENTRE, Self::BALL_RADIUS),
                 Self::BALL,
             ))
+    }
+
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        sd_plane_x8(p, 0.0)
+            .fast_min(sd_box_x8(p - Self::TOWER_CENTRE, Self::TOWER_HALF))
+            .fast_min(sd_sphere_x8(p - Self::BALL_CENTRE, Self::BALL_RADIUS))
+    }
+
+    /// The ground `y = 0` and the box around the tower and the ball.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let r = Vec3::splat(Self::BALL_RADIUS);
+        let bounds = Aabb::new(
+            Self::TOWER_CENTRE - Self::TOWER_HALF,
+            Self::TOWER_CENTRE + Self::TOWER_HALF,
+        )
+        .union(Aabb::new(Self::BALL_CENTRE - r, Self::BALL_CENTRE + r));
+        Some(Layout {
+            floor: Some(0.0),
+            bounds: bounds.grown(0.01),
+        })
+    }
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+    use crate::accel::{layout_violation, Aabb};
+    use crate::packet::Vec3x8;
+
+    #[test]
+    fn layout_bounds_and_packet_distance_equals_scalar() {
+        let scene = CloudsScene;
+        let layout = scene.layout().unwrap();
+        let region = Aabb::new(Vec3::new(-8.0, -1.0, -6.0), Vec3::new(8.0, 8.0, 12.0));
+        assert_eq!(layout_violation(&scene, &layout, region, 200_000, 1.0), None);
+        let mut seed = 23u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32
+        };
+        for _ in 0..3000 {
+            let p: [Vec3; 8] = std::array::from_fn(|_| {
+                Vec3::new(rnd() * 10.0 - 5.0, rnd() * 6.0 - 0.5, rnd() * 12.0 - 3.0)
+            });
+            let got = scene.distance_x8(Vec3x8::from_lanes(&p)).to_array();
+            for i in 0..8 {
+                assert_eq!(got[i].to_bits(), scene.distance(p[i]).to_bits(), "{}", p[i]);
+            }
+        }
     }
 }

@@ -4,7 +4,11 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
+use crate::packet::{
+    sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8, Vec3x8, F8,
+};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::primitives::{sd_capped_cylinder, sd_plane, sd_round_box, sd_sphere, sd_torus};
@@ -132,5 +136,63 @@ impl Sdf for MaterialsScene {
             .union(Sample::new(sd_capped_cylinder(p - c[2], 0.5, 0.75), 4))
             .union(Sample::new(sd_torus(p - c[3], 0.55, 0.25), 5))
             .union(Sample::new(sd_sphere(p - c[4], 0.7), 6))
+    }
+
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        let c = Self::CENTRES;
+        sd_plane_x8(p, 0.0)
+            .fast_min(sd_sphere_x8(p - c[0], 0.7))
+            .fast_min(sd_round_box_x8(p - c[1], Vec3::splat(0.5), 0.1))
+            .fast_min(sd_capped_cylinder_x8(p - c[2], 0.5, 0.75))
+            .fast_min(sd_torus_x8(p - c[3], 0.55, 0.25))
+            .fast_min(sd_sphere_x8(p - c[4], 0.7))
+    }
+
+    /// The floor `y = 0` and the box around the five objects.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let c = Self::CENTRES;
+        let around = |c: Vec3, h: Vec3| Aabb::new(c - h, c + h);
+        let bounds = around(c[0], Vec3::splat(0.7))
+            .union(around(c[1], Vec3::splat(0.5)))
+            .union(around(c[2], Vec3::new(0.5, 0.75, 0.5)))
+            .union(around(c[3], Vec3::new(0.8, 0.25, 0.8)))
+            .union(around(c[4], Vec3::splat(0.7)));
+        Some(Layout {
+            floor: Some(0.0),
+            bounds: bounds.grown(0.01),
+        })
+    }
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+    use crate::accel::{layout_violation, Aabb};
+    use crate::packet::Vec3x8;
+
+    #[test]
+    fn layout_bounds_and_packet_distance_equals_scalar() {
+        let scene = MaterialsScene;
+        let layout = scene.layout().unwrap();
+        let region = Aabb::new(Vec3::new(-8.0, -1.0, -6.0), Vec3::new(8.0, 8.0, 12.0));
+        assert_eq!(layout_violation(&scene, &layout, region, 200_000, 1.0), None);
+        let mut seed = 23u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32
+        };
+        for _ in 0..3000 {
+            let p: [Vec3; 8] = std::array::from_fn(|_| {
+                Vec3::new(rnd() * 10.0 - 5.0, rnd() * 6.0 - 0.5, rnd() * 12.0 - 3.0)
+            });
+            let got = scene.distance_x8(Vec3x8::from_lanes(&p)).to_array();
+            for i in 0..8 {
+                assert_eq!(got[i].to_bits(), scene.distance(p[i]).to_bits(), "{}", p[i]);
+            }
+        }
     }
 }
