@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 /// The German title of the slide each chapter follows (from the talk's outline).
-const SLIDES: [(u8, &str); 7] = [
+const SLIDES: [(u8, &str); 13] = [
     (1, "Grundlagen in 2D"),
     (2, "Schritt nach 3D"),
     (3, "Beleuchtungsmodelle"),
@@ -15,6 +15,13 @@ const SLIDES: [(u8, &str); 7] = [
     (5, "Spieglein, Spieglein an der Wand"),
     (6, "Boolsche Operationen"),
     (7, "Von der Ebene zur Landschaft"),
+    // Part 2 follows the talk's closing slide, "Aussicht auf Teil 2" (outlook on part 2).
+    (8, "Aussicht auf Teil 2"),
+    (9, "Aussicht auf Teil 2"),
+    (10, "Aussicht auf Teil 2"),
+    (11, "Aussicht auf Teil 2"),
+    (12, "Aussicht auf Teil 2"),
+    (13, "Aussicht auf Teil 2"),
 ];
 
 const SECTIONS: [&str; 6] = [
