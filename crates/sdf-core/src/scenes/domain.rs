@@ -10,6 +10,7 @@
 
 use glam::{BVec3, Vec2, Vec3};
 
+use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::domain::{
     dom_bend, dom_twist, estimate_lipschitz, op_fold_tetra, op_mirror, op_polar, op_repeat,
@@ -354,6 +355,65 @@ impl Sdf for DomainScene {
     #[inline]
     fn sample(&self, p: Vec3) -> Sample {
         Sample::new(sd_plane(p, 0.0), Self::FLOOR).union(self.objects(p))
+    }
+
+    /// The floor `y = 0` and a box around each mode's object (for infinite repetition, the
+    /// slab of heights the spheres fill: unbounded in x and z).
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        let around = |c: Vec3, h: Vec3| Aabb::new(c - h, c + h);
+        let bounds = match self.mode {
+            DomainMode::Repeat => Aabb::new(
+                Vec3::new(f32::NEG_INFINITY, 0.0, f32::NEG_INFINITY),
+                Vec3::new(f32::INFINITY, 0.9, f32::INFINITY),
+            ),
+            DomainMode::RepeatLimited => {
+                around(Vec3::new(0.0, 0.7, 0.0), Vec3::new(2.7, 0.7, 2.7))
+            }
+            DomainMode::Mirror => around(Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.85, 1.0, 1.85)),
+            DomainMode::Fold => around(Vec3::new(0.0, 1.25, 0.0), Vec3::splat(2.3)),
+            DomainMode::Polar => around(Vec3::new(0.0, 0.6, 0.0), Vec3::new(2.1, 0.6, 2.1)),
+            DomainMode::Twist => {
+                let h = Self::COLUMN_HALF;
+                let r = Vec2::new(h.x, h.z).length();
+                around(Self::CENTRE, Vec3::new(r, h.y, r))
+            }
+            DomainMode::Bend => {
+                let h = Self::PLANK_HALF;
+                let r = Vec2::new(h.x, h.y).length();
+                around(Self::CENTRE, Vec3::new(r, r, h.z))
+            }
+        };
+        Some(Layout {
+            floor: Some(0.0),
+            bounds: bounds.grown(0.01),
+        })
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+    use crate::accel::layout_violation;
+
+    #[test]
+    fn layout_is_a_bound_in_every_mode() {
+        let region = Aabb::new(Vec3::new(-6.0, -1.0, -6.0), Vec3::new(6.0, 6.0, 6.0));
+        for mode in DomainMode::ALL {
+            for corrected in [true, false] {
+                let scene = DomainScene::new(mode, mode.default_strength(), corrected);
+                let layout = scene.layout().unwrap();
+                // The fold's field is a loose bound near its fractal (distance / 32 per
+                // level): what must hold is that no surface lies outside the box, so its
+                // field is allowed to fall to a quarter of the distance to the box.
+                let slack = if mode == DomainMode::Fold { 4.0 } else { 1.0 };
+                assert_eq!(
+                    layout_violation(&scene, &layout, region, 100_000, slack),
+                    None,
+                    "{mode:?} corrected={corrected}"
+                );
+            }
+        }
     }
 }
 
