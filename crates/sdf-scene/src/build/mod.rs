@@ -5,6 +5,7 @@
 //! `check.rs` has the value checks, `settings.rs` materials, lights, camera, march settings
 //! and effects, `compile.rs` the shape-tree compiler.
 
+pub mod bounds;
 mod check;
 mod compile;
 mod settings;
@@ -89,6 +90,7 @@ pub fn build(def: &FileDef) -> R<SceneFile> {
         animations: c.animations,
         time: 0.0,
         stack: STACK,
+        layout: bounds::layout(&def.shapes),
     };
     let (values, points) = sdf.stack_depth();
     if values > STACK || points > STACK {

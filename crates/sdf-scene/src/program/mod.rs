@@ -65,6 +65,9 @@ pub struct Program {
     /// Entries each evaluation stack needs, rounded up to 4, 8 or [`STACK`]: the evaluator
     /// zeroes only that many.
     pub stack: usize,
+    /// The floor and the box around the other top-level shapes, when the file's shapes allow
+    /// one (`build::bounds`): renderers then march less, as with the chapters' scenes.
+    pub layout: Option<sdf_core::accel::Layout>,
 }
 
 impl Program {
@@ -279,5 +282,10 @@ impl Sdf for Program {
     #[inline]
     fn sample(&self, p: Vec3) -> Sample {
         self.eval(p)
+    }
+
+    #[inline]
+    fn layout(&self) -> Option<sdf_core::accel::Layout> {
+        self.layout
     }
 }
