@@ -144,10 +144,19 @@ impl Sdf for AntialiasScene {
         let around = |c: Vec3, h: Vec3| Aabb::new(c - h, c + h);
         let turned = 0.6 * std::f32::consts::SQRT_2;
         let bounds = around(Vec3::new(0.0, 1.0, 2.5), Vec3::new(2.0, 1.0, 0.05))
-            .union(around(Vec3::new(-1.5, 0.6, 0.4), Vec3::new(turned, 0.6, turned)))
-            .union(around(Vec3::new(0.6, 0.95, 0.6), Vec3::new(0.82, 0.82, 0.12)))
+            .union(around(
+                Vec3::new(-1.5, 0.6, 0.4),
+                Vec3::new(turned, 0.6, turned),
+            ))
+            .union(around(
+                Vec3::new(0.6, 0.95, 0.6),
+                Vec3::new(0.82, 0.82, 0.12),
+            ))
             .union(around(Vec3::new(2.0, 0.5, -0.4), Vec3::splat(0.5)))
-            .union(Aabb::new(Vec3::new(1.26, -0.04, 0.96), Vec3::new(2.64, 2.44, 1.44)));
+            .union(Aabb::new(
+                Vec3::new(1.26, -0.04, 0.96),
+                Vec3::new(2.64, 2.44, 1.44),
+            ));
         Some(Layout {
             floor: Some(0.0),
             bounds: bounds.grown(0.01),
@@ -164,6 +173,9 @@ mod layout_tests {
     fn layout_is_a_bound() {
         let layout = AntialiasScene.layout().unwrap();
         let region = Aabb::new(Vec3::new(-6.0, -1.0, -5.0), Vec3::new(6.0, 5.0, 6.0));
-        assert_eq!(layout_violation(&AntialiasScene, &layout, region, 300_000, 1.0), None);
+        assert_eq!(
+            layout_violation(&AntialiasScene, &layout, region, 300_000, 1.0),
+            None
+        );
     }
 }

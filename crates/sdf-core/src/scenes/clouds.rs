@@ -5,9 +5,9 @@ use glam::Vec3;
 
 use crate::accel::{Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
-use crate::packet::{sd_box_x8, sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
+use crate::packet::{sd_box_x8, sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::primitives::{sd_box, sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows, Sky};
 use crate::sdf::{MaterialId, Sample, Sdf};
@@ -163,7 +163,10 @@ mod packet_tests {
         let scene = CloudsScene;
         let layout = scene.layout().unwrap();
         let region = Aabb::new(Vec3::new(-8.0, -1.0, -6.0), Vec3::new(8.0, 8.0, 12.0));
-        assert_eq!(layout_violation(&scene, &layout, region, 200_000, 1.0), None);
+        assert_eq!(
+            layout_violation(&scene, &layout, region, 200_000, 1.0),
+            None
+        );
         let mut seed = 23u32;
         let mut rnd = || {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);

@@ -367,9 +367,7 @@ impl Sdf for DomainScene {
                 Vec3::new(f32::NEG_INFINITY, 0.0, f32::NEG_INFINITY),
                 Vec3::new(f32::INFINITY, 0.9, f32::INFINITY),
             ),
-            DomainMode::RepeatLimited => {
-                around(Vec3::new(0.0, 0.7, 0.0), Vec3::new(2.7, 0.7, 2.7))
-            }
+            DomainMode::RepeatLimited => around(Vec3::new(0.0, 0.7, 0.0), Vec3::new(2.7, 0.7, 2.7)),
             DomainMode::Mirror => around(Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.85, 1.0, 1.85)),
             DomainMode::Fold => around(Vec3::new(0.0, 1.25, 0.0), Vec3::splat(2.3)),
             DomainMode::Polar => around(Vec3::new(0.0, 0.6, 0.0), Vec3::new(2.1, 0.6, 2.1)),

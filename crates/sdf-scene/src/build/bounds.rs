@@ -183,7 +183,7 @@ pub fn layout(shapes: &[Node]) -> Option<Layout> {
     for s in shapes {
         match s {
             Node::Plane { height, normal, .. }
-                if floor.is_none() && normal.is_none_or(|n| n == (0.0, 1.0, 0.0)) =>
+                if floor.is_none() && normal.map_or(true, |n| n == (0.0, 1.0, 0.0)) =>
             {
                 floor = Some(*height);
             }
