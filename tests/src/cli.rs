@@ -85,3 +85,31 @@ pub fn assert_no_display_hint(bin: &str) {
     assert!(err.contains("no display") && err.contains("--png"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// Assert that `bin --png FILE --width W --height H` plus `extra` flags succeeds and writes a
+/// PNG of that size (in the temporary folder, under `name`, removed afterwards).
+///
+/// # Panics
+/// When it does not.
+pub fn assert_writes_png(bin: &str, name: &str, (w, h): (u32, u32), extra: &[&str]) {
+    let png = temp_path(name);
+    let (ws, hs) = (w.to_string(), h.to_string());
+    let mut args = vec![
+        "--png",
+        png.to_str().unwrap(),
+        "--width",
+        &ws,
+        "--height",
+        &hs,
+    ];
+    args.extend_from_slice(extra);
+    let out = run(bin, &args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (w, h));
+    let _ = std::fs::remove_file(&png);
+}

@@ -1,7 +1,7 @@
 //! `ch08-domain` as a user runs it: bad flags are clear errors; --png and --stats work; the
 //! Lipschitz correction costs steps.
 
-use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+use sdf_tests::cli::{assert_clear_errors, assert_writes_png, counter, stats};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch08-domain");
 
@@ -43,26 +43,7 @@ fn the_correction_costs_steps() {
 
 #[test]
 fn png_is_written() {
-    let png = temp_path("ch08.png");
-    let out = run(
-        BIN,
-        &[
-            "--png",
-            png.to_str().unwrap(),
-            "--width",
-            "64",
-            "--height",
-            "36",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (64, 36));
-    let _ = std::fs::remove_file(&png);
+    assert_writes_png(BIN, "ch08.png", (64, 36), &[]);
 }
 
 #[test]

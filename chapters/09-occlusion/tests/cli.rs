@@ -1,7 +1,7 @@
 //! `ch09-occlusion` as a user runs it: bad flags are clear errors; --png and --stats work;
 //! without AO there is no AO work, with it exactly `samples` evaluations per AO point.
 
-use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+use sdf_tests::cli::{assert_clear_errors, assert_writes_png, counter, stats};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch09-occlusion");
 
@@ -33,26 +33,7 @@ fn stats_show_the_ao_work() {
 
 #[test]
 fn png_is_written() {
-    let png = temp_path("ch09.png");
-    let out = run(
-        BIN,
-        &[
-            "--png",
-            png.to_str().unwrap(),
-            "--width",
-            "64",
-            "--height",
-            "36",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (64, 36));
-    let _ = std::fs::remove_file(&png);
+    assert_writes_png(BIN, "ch09.png", (64, 36), &[]);
 }
 
 #[test]

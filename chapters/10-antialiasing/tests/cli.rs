@@ -1,7 +1,7 @@
 //! `ch10-antialiasing` as a user runs it: bad flags are clear errors; --png and --stats work;
 //! each method's extra rays show in `aa_samples`.
 
-use sdf_tests::cli::{assert_clear_errors, counter, run, stats, temp_path};
+use sdf_tests::cli::{assert_clear_errors, assert_writes_png, counter, stats};
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch10-antialiasing");
 
@@ -35,27 +35,7 @@ fn stats_show_the_extra_samples() {
 
 #[test]
 fn png_is_written() {
-    let png = temp_path("ch10.png");
-    let out = run(
-        BIN,
-        &[
-            "--png",
-            png.to_str().unwrap(),
-            "--width",
-            "64",
-            "--height",
-            "36",
-            "--show-mask",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (64, 36));
-    let _ = std::fs::remove_file(&png);
+    assert_writes_png(BIN, "ch10.png", (64, 36), &["--show-mask"]);
 }
 
 #[test]

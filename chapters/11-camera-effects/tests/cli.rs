@@ -1,7 +1,9 @@
 //! `ch11-camera-effects` as a user runs it: bad flags are clear errors; the counters show
 //! exactly the extra lens rays and the bloomed pixels, and zero of each when an effect is off.
 
-use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, run, stats, temp_path};
+use sdf_tests::cli::{
+    assert_clear_errors, assert_no_display_hint, assert_writes_png, counter, stats,
+};
 use sdf_tests::xwindow::{display_available, AppWindow};
 use std::time::Duration;
 
@@ -43,26 +45,7 @@ fn counters_are_the_effects_work_and_zero_when_off() {
 
 #[test]
 fn png_is_written() {
-    let png = temp_path("ch11-cli.png");
-    let out = run(
-        BIN,
-        &[
-            "--png",
-            png.to_str().unwrap(),
-            "--width",
-            "96",
-            "--height",
-            "54",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (96, 54));
-    let _ = std::fs::remove_file(&png);
+    assert_writes_png(BIN, "ch11-cli.png", (96, 54), &[]);
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! `ch12-clouds` as a user runs it: bad flags are clear errors; the volume's work is counted,
 //! zero without clouds, and the solids cost the same with and without them.
 
-use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, run, stats, temp_path};
+use sdf_tests::cli::{
+    assert_clear_errors, assert_no_display_hint, assert_writes_png, counter, stats,
+};
 use sdf_tests::xwindow::{display_available, AppWindow};
 use std::time::Duration;
 
@@ -42,28 +44,7 @@ fn volume_work_is_counted_and_zero_without_clouds() {
 
 #[test]
 fn png_is_written() {
-    let png = temp_path("ch12-cli.png");
-    let out = run(
-        BIN,
-        &[
-            "--png",
-            png.to_str().unwrap(),
-            "--width",
-            "96",
-            "--height",
-            "54",
-            "--time",
-            "3",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (96, 54));
-    let _ = std::fs::remove_file(&png);
+    assert_writes_png(BIN, "ch12-cli.png", (96, 54), &["--time", "3"]);
 }
 
 #[test]

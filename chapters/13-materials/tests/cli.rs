@@ -1,7 +1,9 @@
 //! `ch13-materials` as a user runs it: bad flags are clear errors; procedural shading is
 //! counted and costs no SDF evaluation or ray; --png writes the image.
 
-use sdf_tests::cli::{assert_clear_errors, assert_no_display_hint, counter, run, stats, temp_path};
+use sdf_tests::cli::{
+    assert_clear_errors, assert_no_display_hint, assert_writes_png, counter, stats,
+};
 use sdf_tests::xwindow::{display_available, AppWindow};
 use std::time::Duration;
 
@@ -46,26 +48,7 @@ fn patterns_cost_shading_only() {
 
 #[test]
 fn png_is_written() {
-    let png = temp_path("ch13-cli.png");
-    let out = run(
-        BIN,
-        &[
-            "--png",
-            png.to_str().unwrap(),
-            "--width",
-            "96",
-            "--height",
-            "54",
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (96, 54));
-    let _ = std::fs::remove_file(&png);
+    assert_writes_png(BIN, "ch13-cli.png", (96, 54), &[]);
 }
 
 #[test]
