@@ -23,3 +23,72 @@ pub use primitives::{
 };
 pub use shadows::{hard_shadows_x8, soft_shadows_x8, ShadowQuery};
 pub use vec::{round_x8, Vec3x8, F8, LANES};
+
+/// Look for a point where a scene's packet form disagrees with its plain one: sample `n`
+/// groups of eight points in the box `region` and return the first point where
+/// `distance_x8` differs from `distance` (in any bit) or `material_x8` from `sample`'s
+/// material, with the two distances. `None` when every lane agrees. For the scenes' tests.
+#[must_use]
+pub fn lane_mismatch<S: crate::Sdf + ?Sized>(
+    sdf: &S,
+    region: crate::accel::Aabb,
+    n: u32,
+) -> Option<(glam::Vec3, f32, f32)> {
+    let mut seed = 0x2545_f491_u32;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32
+    };
+    for _ in 0..n {
+        let p: [glam::Vec3; LANES] = std::array::from_fn(|_| {
+            region.min + (region.max - region.min) * glam::Vec3::new(rnd(), rnd(), rnd())
+        });
+        let v = Vec3x8::from_lanes(&p);
+        let d = sdf.distance_x8(v).to_array();
+        let m = sdf.material_x8(v);
+        for i in 0..LANES {
+            let want = sdf.sample(p[i]);
+            if d[i].to_bits() != sdf.distance(p[i]).to_bits() || m[i] != want.material {
+                return Some((p[i], d[i], sdf.distance(p[i])));
+            }
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accel::Aabb;
+    use glam::Vec3;
+
+    /// A packet form that is off by one ulp in one lane's worth of cases.
+    struct Drifting;
+    impl crate::Sdf for Drifting {
+        fn distance(&self, p: Vec3) -> f32 {
+            p.length() - 1.0
+        }
+        const SIMD: bool = true;
+        fn distance_x8(&self, p: Vec3x8) -> F8 {
+            let d = p.length() - F8::splat(1.0);
+            F8::from(d.to_array().map(|x| {
+                if x > 2.0 {
+                    f32::from_bits(x.to_bits() + 1)
+                } else {
+                    x
+                }
+            }))
+        }
+    }
+
+    #[test]
+    fn lane_mismatch_finds_a_one_ulp_difference() {
+        let region = Aabb::new(Vec3::splat(-4.0), Vec3::splat(4.0));
+        let (p, got, want) = lane_mismatch(&Drifting, region, 100).expect("a mismatch");
+        assert!(got > 2.0 && got != want, "{p} {got} {want}");
+        let tight = Aabb::new(Vec3::splat(-1.0), Vec3::splat(1.0));
+        assert_eq!(lane_mismatch(&Drifting, tight, 100), None);
+    }
+}

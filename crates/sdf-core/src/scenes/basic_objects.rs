@@ -189,7 +189,6 @@ impl BasicObjects {
 mod tests {
     use super::*;
     use crate::accel::{layout_violation, Aabb};
-    use crate::packet::Vec3x8;
 
     #[test]
     fn layout_is_a_bound() {
@@ -209,22 +208,10 @@ mod tests {
 
     #[test]
     fn packet_distance_equals_scalar() {
-        let mut seed = 1u32;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) as f32 / (1 << 24) as f32 * 8.0 - 4.0
-        };
-        for _ in 0..2000 {
-            let p: [Vec3; 8] = std::array::from_fn(|_| Vec3::new(rnd(), rnd() * 0.5 + 1.0, rnd()));
-            let got = BasicObjects.distance_x8(Vec3x8::from_lanes(&p)).to_array();
-            for i in 0..8 {
-                assert_eq!(
-                    got[i].to_bits(),
-                    BasicObjects.distance(p[i]).to_bits(),
-                    "{}",
-                    p[i]
-                );
-            }
-        }
+        let region = Aabb::new(Vec3::new(-4.0, -1.0, -4.0), Vec3::new(4.0, 3.0, 4.0));
+        assert_eq!(
+            crate::packet::lane_mismatch(&BasicObjects, region, 2000),
+            None
+        );
     }
 }

@@ -420,29 +420,12 @@ mod layout_tests {
 
     #[test]
     fn packet_distance_equals_scalar_for_every_operator() {
-        let mut seed = 17u32;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) as f32 / (1 << 24) as f32
-        };
+        let region = Aabb::new(Vec3::new(-4.5, -0.5, -2.0), Vec3::new(4.5, 4.5, 4.0));
         for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
             for smooth in [None, Some(SmoothKind::Quadratic)] {
                 let scene = BooleansScene::new(op, smooth, 0.3);
-                for _ in 0..3000 {
-                    let p: [Vec3; 8] = std::array::from_fn(|_| {
-                        Vec3::new(rnd() * 9.0 - 4.5, rnd() * 5.0 - 0.5, rnd() * 6.0 - 2.0)
-                    });
-                    let got = scene.distance_x8(Vec3x8::from_lanes(&p)).to_array();
-                    for i in 0..8 {
-                        let want = scene.distance(p[i]);
-                        assert_eq!(
-                            got[i].to_bits(),
-                            want.to_bits(),
-                            "{op:?} {smooth:?} {}",
-                            p[i]
-                        );
-                    }
-                }
+                let mismatch = crate::packet::lane_mismatch(&scene, region, 3000);
+                assert_eq!(mismatch, None, "{op:?} {smooth:?}");
             }
         }
     }

@@ -172,7 +172,7 @@ impl Sdf for MaterialsScene {
 mod packet_tests {
     use super::*;
     use crate::accel::{layout_violation, Aabb};
-    use crate::packet::Vec3x8;
+    use crate::packet::lane_mismatch;
 
     #[test]
     fn layout_bounds_and_packet_distance_equals_scalar() {
@@ -183,19 +183,6 @@ mod packet_tests {
             layout_violation(&scene, &layout, region, 200_000, 1.0),
             None
         );
-        let mut seed = 23u32;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) as f32 / (1 << 24) as f32
-        };
-        for _ in 0..3000 {
-            let p: [Vec3; 8] = std::array::from_fn(|_| {
-                Vec3::new(rnd() * 10.0 - 5.0, rnd() * 6.0 - 0.5, rnd() * 12.0 - 3.0)
-            });
-            let got = scene.distance_x8(Vec3x8::from_lanes(&p)).to_array();
-            for i in 0..8 {
-                assert_eq!(got[i].to_bits(), scene.distance(p[i]).to_bits(), "{}", p[i]);
-            }
-        }
+        assert_eq!(lane_mismatch(&scene, region, 3000), None);
     }
 }

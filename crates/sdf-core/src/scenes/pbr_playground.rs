@@ -215,25 +215,10 @@ mod layout_tests {
 
     #[test]
     fn packet_distance_equals_scalar() {
-        use crate::packet::Vec3x8;
-        let mut seed = 9u32;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) as f32 / (1 << 24) as f32
-        };
-        for _ in 0..5000 {
-            let p: [Vec3; 8] = std::array::from_fn(|_| {
-                Vec3::new(rnd() * 8.0 - 4.0, rnd() * 6.0 - 0.5, rnd() * 3.0 - 1.5)
-            });
-            let got = PbrPlayground.distance_x8(Vec3x8::from_lanes(&p)).to_array();
-            for i in 0..8 {
-                assert_eq!(
-                    got[i].to_bits(),
-                    PbrPlayground.distance(p[i]).to_bits(),
-                    "{}",
-                    p[i]
-                );
-            }
-        }
+        let region = Aabb::new(Vec3::new(-4.0, -0.5, -1.5), Vec3::new(4.0, 5.5, 1.5));
+        assert_eq!(
+            crate::packet::lane_mismatch(&PbrPlayground, region, 5000),
+            None
+        );
     }
 }
