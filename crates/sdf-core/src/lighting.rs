@@ -99,7 +99,7 @@ pub fn half_vector(v: Vec3, l: Vec3) -> Vec3 {
 /// `shininess` made safe: clamped to `[0, MAX_SHININESS]`, NaN becomes 0.
 #[inline]
 #[must_use]
-fn sanitize_shininess(shininess: f32) -> f32 {
+pub(crate) fn sanitize_shininess(shininess: f32) -> f32 {
     clamp_nan_low(shininess, 0.0, MAX_SHININESS)
 }
 

@@ -157,6 +157,19 @@ impl Mul<F8> for Vec3x8 {
     }
 }
 
+impl Mul for Vec3x8 {
+    type Output = Vec3x8;
+    /// Component by component, as glam's `Vec3 * Vec3`.
+    #[inline]
+    fn mul(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 {
+            x: self.x * o.x,
+            y: self.y * o.y,
+            z: self.z * o.z,
+        }
+    }
+}
+
 impl Neg for Vec3x8 {
     type Output = Vec3x8;
     #[inline]

@@ -9,15 +9,18 @@
 
 use glam::{Vec2, Vec3};
 
-use super::{LightTerms, SceneShader, Vis};
+use wide::{CmpGt, CmpLt};
+
+use super::{LightTerms, RenderPlan, SceneShader, Vis};
 use crate::accel::{march_layout_x8, textbook};
 use crate::counters::Counters;
+use crate::lighting::sanitize_shininess;
 use crate::march::Outcome;
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
-    hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, LANES,
+    hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, F8, LANES,
 };
-use crate::scene::{Shadows, MAX_LIGHTS};
+use crate::scene::{LightKind, Material, ShadingModel, Shadows, MAX_LIGHTS};
 use crate::sdf::Sdf;
 use crate::shading::{packet_of, span_rays, PixelShader};
 use crate::shadows::{Penumbra, SoftShadowSettings};
@@ -79,16 +82,25 @@ impl<S: Sdf> SceneShader<'_, S> {
             let mut lit = 0u32;
             for i in 0..out.len() {
                 let r = &results[i];
-                if !(r.outcome == Outcome::Hit || Self::nearly_hit(r)) {
-                    continue;
+                if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
+                    // The surface point as `radiance_from` finds it (same p, n and material).
+                    points[i] = rays[i].at(r.t);
+                    lit |= 1 << i;
                 }
-                // The surface point as `radiance_from` finds it (same p, n and material).
-                points[i] = rays[i].at(r.t);
-                let mut uncounted = Counters::default();
-                let (m, n) = self.patterned(points[i], normals[i], materials[i], &mut uncounted);
-                lit_normals[i] = n;
-                terms[i] = self.light_terms(points[i], n, -rays[i].dir, materials[i], &m);
-                lit |= 1 << i;
+            }
+            let views: [Vec3; LANES] = std::array::from_fn(|i| -rays[i].dir);
+            let plain = (0..LANES)
+                .any(|i| lit & (1 << i) != 0 && scene.material(materials[i]).procedural.is_some());
+            if self.light_terms_have_packet_form() && !plain {
+                terms = self.light_terms_x8(&points, &normals, &views, &materials);
+            } else {
+                for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
+                    let mut uncounted = Counters::default();
+                    let (m, n) =
+                        self.patterned(points[i], normals[i], materials[i], &mut uncounted);
+                    lit_normals[i] = n;
+                    terms[i] = self.light_terms(points[i], n, views[i], materials[i], &m);
+                }
             }
             self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
         }
@@ -108,6 +120,136 @@ impl<S: Sdf> SceneShader<'_, S> {
             *o = self.display(linear, uv01);
             *s = results[i].steps;
         }
+    }
+
+    /// Whether [`Self::light_terms_x8`] can stand in for `light_terms` (Lambert and
+    /// Blinn-Phong; Cook-Torrance stays per pixel).
+    #[inline]
+    fn light_terms_have_packet_form(&self) -> bool {
+        matches!(
+            self.scene.effects.shading,
+            ShadingModel::Lambert | ShadingModel::BlinnPhong
+        )
+    }
+
+    /// [`SceneShader::light_terms`] of eight surface points in SIMD lanes: the incident light,
+    /// Lambert and the Blinn-Phong half vector lane-wise, with the same operations in the same
+    /// order (the highlight's `powf` per lane), so each lane's terms equal the scalar ones bit
+    /// for bit. For plain (not procedural) materials.
+    fn light_terms_x8(
+        &self,
+        points: &[Vec3; LANES],
+        normals: &[Vec3; LANES],
+        views: &[Vec3; LANES],
+        ids: &[u16; LANES],
+    ) -> [LightTerms; LANES] {
+        let scene = self.scene;
+        let e = &scene.effects;
+        let (p, n, v) = (
+            Vec3x8::from_lanes(points),
+            Vec3x8::from_lanes(normals),
+            Vec3x8::from_lanes(views),
+        );
+        let mats: [&Material; LANES] = std::array::from_fn(|i| scene.material(ids[i]));
+        let albedo = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].albedo));
+        let specular = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular));
+        let shiny: [bool; LANES] = std::array::from_fn(|i| {
+            e.shading == ShadingModel::BlinnPhong
+                && RenderPlan::bit(self.plan.specular, self.material_index(ids[i]))
+        });
+        let ambient = (Vec3x8::splat(e.ambient) * albedo).to_lanes();
+        let mut out: [LightTerms; LANES] = std::array::from_fn(|i| LightTerms {
+            ambient: ambient[i],
+            ..LightTerms::default()
+        });
+        let (zero, one) = (F8::ZERO, F8::ONE);
+        let saturate = |x: F8| x.cmp_gt(zero).blend(x.fast_min(one), zero);
+        for (l, light) in scene.lights.iter().enumerate().take(self.plan.lights) {
+            // `Light::incident`, lane-wise.
+            let (dir, distance, radiance) = match light.kind {
+                LightKind::Point { position, radius } => {
+                    let to = Vec3x8::splat(position) - p;
+                    let d = to.length();
+                    let far = d.cmp_gt(F8::splat(1e-6));
+                    let dir = Vec3x8 {
+                        x: far.blend(to.x / d, zero),
+                        y: far.blend(to.y / d, one),
+                        z: far.blend(to.z / d, zero),
+                    };
+                    let q = d / F8::splat(radius);
+                    let s = F8::splat(light.intensity) * (one / (one + q * q));
+                    let c = light.colour;
+                    let rad = Vec3x8 {
+                        x: F8::splat(c.x) * s,
+                        y: F8::splat(c.y) * s,
+                        z: F8::splat(c.z) * s,
+                    };
+                    (dir, d, rad)
+                }
+                LightKind::Directional { direction } => (
+                    Vec3x8::splat(direction),
+                    F8::splat(f32::INFINITY),
+                    Vec3x8::splat(light.colour * light.intensity),
+                ),
+            };
+            let n_dot_l = n.dot(dir);
+            let lambert = saturate(n_dot_l);
+            let diffuse = albedo * lambert;
+            let f = if shiny.iter().any(|&s| s) {
+                // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
+                let s = dir + v;
+                let len2 = s.dot(s);
+                let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
+                let len = len2.sqrt();
+                let h = Vec3x8 {
+                    x: ok.blend(s.x / len, v.x),
+                    y: ok.blend(s.y / len, v.y),
+                    z: ok.blend(s.z / len, v.z),
+                };
+                let (ndh, ndl) = (saturate(n.dot(h)).to_array(), n_dot_l.to_array());
+                let highlight = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                    if shiny[i] && ndl[i] > 0.0 {
+                        ndh[i].powf(sanitize_shininess(mats[i].shininess))
+                    } else {
+                        0.0
+                    }
+                }));
+                let with = diffuse + specular * highlight;
+                let mask = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                    if shiny[i] {
+                        f32::from_bits(u32::MAX)
+                    } else {
+                        0.0
+                    }
+                }));
+                Vec3x8 {
+                    x: mask.blend(with.x, diffuse.x),
+                    y: mask.blend(with.y, diffuse.y),
+                    z: mask.blend(with.z, diffuse.z),
+                }
+            } else {
+                diffuse
+            };
+            let reaches = n_dot_l.cmp_gt(zero) & f.max_element().cmp_gt(zero);
+            let reaches = reaches.move_mask() as u32;
+            if reaches == 0 {
+                continue;
+            }
+            let (terms, dirs, d) = (
+                (f * radiance).to_lanes(),
+                dir.to_lanes(),
+                distance.to_array(),
+            );
+            for (i, t) in out.iter_mut().enumerate() {
+                if reaches & (1 << i) != 0 {
+                    t.lit |= 1 << l;
+                    t.light[l] = terms[i];
+                    t.dir[l] = dirs[i];
+                    t.distance[l] = d[i];
+                }
+            }
+        }
+        out
     }
 
     /// Answer the shadow rays a span's shading asks for, one packet march per light, and
