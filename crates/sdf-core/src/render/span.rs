@@ -75,11 +75,14 @@ impl<S: Sdf> SceneShader<'_, S> {
         });
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
         let mut terms = [LightTerms::default(); LANES];
-        let packet_shadows = self.plan.shadow_lights() > 0 && self.plan.bounces == 0;
-        if let (true, Some(normals), Some(materials)) = (packet_shadows, normals, materials) {
+        let mut lit = 0u32;
+        // Without reflections the light terms and shadows of the whole span are worked out
+        // first: the terms in SIMD lanes where the model allows, every shadow ray of a light
+        // in one packet march; the per-pixel pass below then replays them.
+        let replay = self.plan.bounces == 0 && scene.effects.shading.uses_lights();
+        if let (true, Some(normals), Some(materials)) = (replay, normals, materials) {
             let mut points = [Vec3::ZERO; LANES];
             let mut lit_normals = normals;
-            let mut lit = 0u32;
             for i in 0..out.len() {
                 let r = &results[i];
                 if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
@@ -102,17 +105,41 @@ impl<S: Sdf> SceneShader<'_, S> {
                     terms[i] = self.light_terms(points[i], n, views[i], materials[i], &m);
                 }
             }
-            self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
+            if self.plan.shadow_lights() > 0 {
+                self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
+            }
         }
+        // With nothing after the direct light (no reflection, fog or ambient occlusion), a
+        // lit lane's colour is the replayed sum itself: `radiance_from` would return exactly
+        // it, so it is summed here with the same counts (`packets.rs` holds them equal).
+        let direct_only = replay && !self.plan.fog && self.plan.ambient_occlusion.is_none();
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
-            let n = normals.map(|n| n[i]);
-            let vis = if packet_shadows && normals.is_some() {
-                Vis::Replay(&answers[i], &terms[i])
-            } else {
-                Vis::Trace
-            };
+            let r = results[i];
             let id = materials.map(|m| m[i]);
-            let linear = self.radiance_from(&rays[i], Some((results[i], n, id)), vis, c);
+            let procedural = id.is_some_and(|id| scene.material(id).procedural.is_some());
+            let linear = if direct_only && lit & (1 << i) != 0 && !procedural {
+                c.primary(&r);
+                if r.outcome != Outcome::Hit {
+                    c.near_hits += 1;
+                }
+                c.sdf_evals += 1 + u64::from(scene.normals.evals());
+                let t = &terms[i];
+                let mut sum = t.ambient;
+                for l in 0..self.plan.lights {
+                    if t.lit & (1 << l) != 0 {
+                        sum += t.light[l] * answers[i][l];
+                    }
+                }
+                sum
+            } else {
+                let n = normals.map(|n| n[i]);
+                let vis = if replay && normals.is_some() {
+                    Vis::Replay(&answers[i], &terms[i])
+                } else {
+                    Vis::Trace
+                };
+                self.radiance_from(&rays[i], Some((r, n, id)), vis, c)
+            };
             let uv01 = Vec2::new(
                 ((x0 + i as u32) as f32 + 0.5) / width as f32,
                 (y as f32 + 0.5) / height as f32,
