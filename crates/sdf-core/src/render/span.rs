@@ -125,9 +125,10 @@ impl<S: Sdf> SceneShader<'_, S> {
                 c.sdf_evals += 1 + u64::from(scene.normals.evals());
                 let t = &terms[i];
                 let mut sum = t.ambient;
-                for l in 0..self.plan.lights {
+                let lights = t.light.iter().zip(&answers[i]).take(self.plan.lights);
+                for (l, (term, vis)) in lights.enumerate() {
                     if t.lit & (1 << l) != 0 {
-                        sum += t.light[l] * answers[i][l];
+                        sum += *term * *vis;
                     }
                 }
                 sum
