@@ -81,6 +81,7 @@ impl<S> Scene<S> {
         if let Some(ao) = &e.ambient_occlusion {
             ao.validate()?;
         }
+        e.validate_part2()?;
         if !(e.ambient.is_finite() && e.ambient.min_element() >= 0.0) {
             return Err("ambient must be finite and non-negative".into());
         }
@@ -114,5 +115,25 @@ impl<S> Scene<S> {
     pub fn material(&self, id: u16) -> &Material {
         let i = (id as usize).min(self.materials.len().saturating_sub(1));
         &self.materials[i]
+    }
+}
+
+#[cfg(test)]
+mod validate_tests {
+    use crate::bloom::Bloom;
+    use crate::scene::{ShadingModel, Shadows};
+    use crate::scenes::BasicObjects;
+
+    #[test]
+    fn part_two_effects_are_checked_with_the_scene() {
+        let mut scene = BasicObjects::scene(ShadingModel::BlinnPhong, Shadows::Hard);
+        assert_eq!(scene.validate(), Ok(()));
+        scene.effects.bloom = Some(Bloom {
+            threshold: 1.0,
+            radius: 0.5,
+            intensity: 0.5,
+        });
+        let err = scene.validate().unwrap_err();
+        assert!(err.contains("bloom") && err.contains("radius"), "{err}");
     }
 }
