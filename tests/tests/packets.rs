@@ -57,10 +57,7 @@ fn all_modes() -> Vec<(ShadingModel, Shadows)> {
 fn assert_packets_equal_plain<S: Sdf>(scene: &Scene<S>, label: &str) {
     assert!(S::SIMD, "{label}: the scene has a packet form");
     for march_less in [false, true] {
-        let shader = SceneShader {
-            march_less,
-            ..SceneShader::new(scene)
-        };
+        let shader = SceneShader::new(scene).with_march_less(march_less);
         let (plain, pc) = render_plain(&shader);
         let (fast, fc) = render_packets(&shader);
         assert_eq!(pc, fc, "{label} march_less={march_less}: counters");
@@ -103,10 +100,7 @@ fn scene_march_less_equals_the_converged_plain_loop() {
         assert!(fast.march_less);
         let (fast_img, fc) = render_packets(&fast);
         scene.march.max_steps = 4096;
-        let plain = SceneShader {
-            march_less: false,
-            ..SceneShader::new(&scene)
-        };
+        let plain = SceneShader::new(&scene).with_march_less(false);
         let (plain_img, pc) = render_packets(&plain);
         let cmp = compare(
             &frame_image(&fast_img),

@@ -129,14 +129,24 @@ pub fn height_fog(
 /// The vignette factor `(16 u v (1 - u)(1 - v))^strength` for `uv01 = (u, v)` in `[0, 1]²`:
 /// 1 at the centre, falling to 0 at the border (for `strength > 0`). Coordinates are clamped
 /// to `[0, 1]` (NaN counts as the centre); `strength` below 0 or NaN counts as 0 (no
-/// vignette). In `[0, 1]`.
+/// vignette). In `[0, 1]`. Computed as the product of its two axes,
+/// `vignette_axis(u) · vignette_axis(v)` (the same number: both factors are in `[0, 1]`), so a
+/// renderer can reuse a column's factor down the image.
 #[inline]
 #[must_use]
 pub fn vignette_factor(uv01: Vec2, strength: f32) -> f32 {
-    let c = |x: f32| if x.is_nan() { 0.5 } else { x.clamp(0.0, 1.0) };
-    let (u, v) = (c(uv01.x), c(uv01.y));
-    let base = (16.0 * u * v * (1.0 - u) * (1.0 - v)).clamp(0.0, 1.0);
-    base.powf(strength.max(0.0))
+    vignette_axis(uv01.x, strength) * vignette_axis(uv01.y, strength)
+}
+
+/// One axis of [`vignette_factor`]: `(4 x (1 - x))^strength`, `x` clamped to `[0, 1]` (NaN
+/// counts as the centre), `strength` below 0 or NaN as 0.
+#[inline]
+#[must_use]
+pub fn vignette_axis(x: f32, strength: f32) -> f32 {
+    let x = if x.is_nan() { 0.5 } else { x.clamp(0.0, 1.0) };
+    (4.0 * x * (1.0 - x))
+        .clamp(0.0, 1.0)
+        .powf(strength.max(0.0))
 }
 
 /// Darken the corners: `colour · (16 u v (1 - u)(1 - v))^strength` ([`vignette_factor`]).

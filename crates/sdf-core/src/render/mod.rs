@@ -112,7 +112,14 @@ pub struct SceneShader<'a, S> {
     /// March less where the scene allows it ([`Sdf::layout`], see [`crate::accel`]): primary
     /// and hard-shadow rays meet the floor analytically and march only inside the box.
     pub march_less: bool,
+    /// The vignette's factor per image column (`post::vignette_axis`), worked out once per
+    /// frame by the packet path for images up to [`VIGNETTE_COLUMNS`] wide.
+    columns: std::sync::OnceLock<(u32, [f32; VIGNETTE_COLUMNS])>,
 }
+
+/// The widest image whose vignette columns [`SceneShader`] keeps (wider ones compute the
+/// factor per pixel).
+pub const VIGNETTE_COLUMNS: usize = 4096;
 
 impl<'a, S: Sdf> SceneShader<'a, S> {
     /// The shader of `scene`, with its plan.
@@ -122,7 +129,15 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             scene,
             plan: RenderPlan::of(scene),
             march_less: true,
+            columns: std::sync::OnceLock::new(),
         }
+    }
+
+    /// This shader marching less or not ([`Self::march_less`]).
+    #[must_use]
+    pub fn with_march_less(mut self, on: bool) -> SceneShader<'a, S> {
+        self.march_less = on;
+        self
     }
 
     fn material_index(&self, id: u16) -> usize {

@@ -11,7 +11,7 @@ use glam::{Vec2, Vec3};
 
 use wide::{CmpGt, CmpLt};
 
-use super::{LightTerms, RenderPlan, SceneShader, Vis};
+use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
 use crate::accel::{march_layout_x8, textbook};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
@@ -20,6 +20,7 @@ use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
     hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, F8, LANES,
 };
+use crate::post::vignette_axis;
 use crate::scene::{LightKind, Material, ShadingModel, Shadows, MAX_LIGHTS};
 use crate::sdf::Sdf;
 use crate::shading::{packet_of, span_rays, PixelShader};
@@ -113,6 +114,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         // lit lane's colour is the replayed sum itself: `radiance_from` would return exactly
         // it, so it is summed here with the same counts (`packets.rs` holds them equal).
         let direct_only = replay && !self.plan.fog && self.plan.ambient_occlusion.is_none();
+        let vignette = self.vignette_factors(x0, y, width, height, out.len());
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let r = results[i];
             let id = materials.map(|m| m[i]);
@@ -141,13 +143,50 @@ impl<S: Sdf> SceneShader<'_, S> {
                 };
                 self.radiance_from(&rays[i], Some((r, n, id)), vis, c)
             };
-            let uv01 = Vec2::new(
-                ((x0 + i as u32) as f32 + 0.5) / width as f32,
-                (y as f32 + 0.5) / height as f32,
-            );
-            *o = self.display(linear, uv01);
+            *o = match (vignette, scene.effects.vignette) {
+                (Some(factors), _) => scene.effects.display_with(linear, Some(factors[i])),
+                (None, None) => scene.effects.display_with(linear, None),
+                (None, Some(_)) => {
+                    let uv01 = Vec2::new(
+                        ((x0 + i as u32) as f32 + 0.5) / width as f32,
+                        (y as f32 + 0.5) / height as f32,
+                    );
+                    self.display(linear, uv01)
+                }
+            };
             *s = results[i].steps;
         }
+    }
+
+    /// The vignette factors of the span's pixels, `vignette_axis(u) · vignette_axis(v)` as
+    /// `post::vignette_factor` computes them, with the columns' factors worked out once per
+    /// frame; `None` without a vignette or for images wider than [`VIGNETTE_COLUMNS`].
+    fn vignette_factors(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        n: usize,
+    ) -> Option<[f32; LANES]> {
+        let strength = self.scene.effects.vignette?;
+        if width as usize > VIGNETTE_COLUMNS {
+            return None;
+        }
+        let (w, columns) = self.columns.get_or_init(|| {
+            let mut c = [0.0; VIGNETTE_COLUMNS];
+            for (x, f) in c.iter_mut().enumerate().take(width as usize) {
+                *f = vignette_axis((x as f32 + 0.5) / width as f32, strength);
+            }
+            (width, c)
+        });
+        if *w != width {
+            return None;
+        }
+        let row = vignette_axis((y as f32 + 0.5) / height as f32, strength);
+        Some(std::array::from_fn(|i| {
+            columns[(x0 as usize + i.min(n.max(1) - 1)).min(VIGNETTE_COLUMNS - 1)] * row
+        }))
     }
 
     /// Whether [`Self::light_terms_x8`] can stand in for `light_terms` (Lambert and

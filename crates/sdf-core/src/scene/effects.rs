@@ -3,7 +3,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::lighting::{gamma, reinhard};
-use crate::post::vignette;
+use crate::post::vignette_factor;
 
 /// The lighting model of the talk's sequence (slide ⑥).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -185,14 +185,23 @@ impl Effects {
     #[inline]
     #[must_use]
     pub fn display(&self, linear: Vec3, uv01: Vec2) -> Vec3 {
+        let factor = self.vignette.map(|s| vignette_factor(uv01, s));
+        self.display_with(linear, factor)
+    }
+
+    /// [`Self::display`] with the vignette's factor at the pixel already known (`None`
+    /// without a vignette): the packet path reuses each column's factor down the image.
+    #[inline]
+    #[must_use]
+    pub fn display_with(&self, linear: Vec3, vignette: Option<f32>) -> Vec3 {
         let mapped = if self.tone_map {
             reinhard(linear)
         } else {
             linear
         };
         let encoded = gamma(mapped, self.gamma);
-        match self.vignette {
-            Some(strength) => vignette(encoded, uv01, strength),
+        match vignette {
+            Some(factor) => encoded * factor,
             None => encoded,
         }
     }
