@@ -174,3 +174,31 @@ impl Drop for AppWindow {
         }
     }
 }
+
+/// Open `bin` paused at 160x90 in a window titled `name`, check the title contains
+/// `before`, press `key`, check it then contains `after`, and close it with ESC (a clean
+/// exit). Returns without doing anything when no display is available.
+///
+/// # Panics
+/// When a title or the exit is not as expected.
+pub fn assert_key_changes_title(bin: &str, name: &str, before: &str, key: &str, after: &str) {
+    if !display_available() {
+        return;
+    }
+    let w = AppWindow::open(
+        Path::new(bin),
+        &["--paused", "--width", "160", "--height", "90"],
+        name,
+    );
+    assert!(w.title().contains(before), "{}", w.title());
+    w.press(key);
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(
+        w.title().contains(after),
+        "title after {key}: {}",
+        w.title()
+    );
+    w.press("Escape");
+    let (status, err) = w.wait_exit(Duration::from_secs(10));
+    assert!(status.success(), "{status}: {err}");
+}

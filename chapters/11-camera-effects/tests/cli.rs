@@ -4,8 +4,7 @@
 use sdf_tests::cli::{
     assert_clear_errors, assert_no_display_hint, assert_writes_png, counter, stats,
 };
-use sdf_tests::xwindow::{display_available, AppWindow};
-use std::time::Duration;
+use sdf_tests::xwindow::assert_key_changes_title;
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch11-camera-effects");
 const PIXELS: u64 = 160 * 90;
@@ -74,23 +73,5 @@ fn without_a_display_it_says_how_to_render_headless() {
 
 #[test]
 fn window_opens_and_its_key_changes_the_title() {
-    if !display_available() {
-        return;
-    }
-    let w = AppWindow::open(
-        std::path::Path::new(BIN),
-        &["--paused", "--width", "160", "--height", "90"],
-        "ch11-camera-effects",
-    );
-    assert!(w.title().contains("dof a"), "{}", w.title());
-    w.press("d");
-    std::thread::sleep(Duration::from_millis(1500));
-    assert!(
-        w.title().contains("dof off"),
-        "title after d: {}",
-        w.title()
-    );
-    w.press("Escape");
-    let (status, err) = w.wait_exit(Duration::from_secs(10));
-    assert!(status.success(), "{status}: {err}");
+    assert_key_changes_title(BIN, "ch11-camera-effects", "dof a", "d", "dof off");
 }

@@ -4,8 +4,7 @@
 use sdf_tests::cli::{
     assert_clear_errors, assert_no_display_hint, assert_writes_png, counter, stats,
 };
-use sdf_tests::xwindow::{display_available, AppWindow};
-use std::time::Duration;
+use sdf_tests::xwindow::assert_key_changes_title;
 
 const BIN: &str = env!("CARGO_BIN_EXE_ch12-clouds");
 
@@ -71,23 +70,5 @@ fn without_a_display_it_says_how_to_render_headless() {
 
 #[test]
 fn window_opens_and_its_key_changes_the_title() {
-    if !display_available() {
-        return;
-    }
-    let w = AppWindow::open(
-        std::path::Path::new(BIN),
-        &["--paused", "--width", "160", "--height", "90"],
-        "ch12-clouds",
-    );
-    assert!(w.title().contains("light march on"), "{}", w.title());
-    w.press("l");
-    std::thread::sleep(Duration::from_millis(1500));
-    assert!(
-        w.title().contains("light march off"),
-        "title after l: {}",
-        w.title()
-    );
-    w.press("Escape");
-    let (status, err) = w.wait_exit(Duration::from_secs(10));
-    assert!(status.success(), "{status}: {err}");
+    assert_key_changes_title(BIN, "ch12-clouds", "light march on", "l", "light march off");
 }
