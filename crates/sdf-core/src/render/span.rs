@@ -62,18 +62,16 @@ impl<S: Sdf> SceneShader<'_, S> {
         let surfaces = results
             .iter()
             .any(|r| r.outcome == Outcome::Hit || Self::nearly_hit(r));
+        // Where each ray stopped, and the way back to the eye, once for the span.
+        let ends: [Vec3; LANES] = std::array::from_fn(|i| rays[i].at(results[i].t));
+        let views: [Vec3; LANES] = std::array::from_fn(|i| -rays[i].dir);
+        let at = Vec3x8::from_lanes(&ends);
         let normals = (wants_normal && surfaces).then(|| {
-            let p = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].at(results[i].t)));
-            let back = Vec3x8::from_lanes(&std::array::from_fn(|i| -rays[i].dir));
-            normal_x8(&scene.sdf, p, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+            let back = Vec3x8::from_lanes(&views);
+            normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
         });
-        // Shadow rays as packets too: a first pass records the rays the shading asks for,
-        // one packet march per light answers them, and the real pass uses the answers.
         // Their materials, eight at once (`Sdf::material_x8`, equal to `sample`'s).
-        let materials = surfaces.then(|| {
-            let p = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].at(results[i].t)));
-            scene.sdf.material_x8(p)
-        });
+        let materials = surfaces.then(|| scene.sdf.material_x8(at));
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
         let mut terms = [LightTerms::default(); LANES];
         let mut lit = 0u32;
@@ -88,11 +86,10 @@ impl<S: Sdf> SceneShader<'_, S> {
                 let r = &results[i];
                 if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
                     // The surface point as `radiance_from` finds it (same p, n and material).
-                    points[i] = rays[i].at(r.t);
+                    points[i] = ends[i];
                     lit |= 1 << i;
                 }
             }
-            let views: [Vec3; LANES] = std::array::from_fn(|i| -rays[i].dir);
             let plain = (0..LANES)
                 .any(|i| lit & (1 << i) != 0 && scene.material(materials[i]).procedural.is_some());
             if self.light_terms_have_packet_form() && !plain {
