@@ -10,6 +10,7 @@
 
 use glam::{Vec2, Vec3};
 
+use crate::packet::{Vec3x8, F8, LANES};
 use crate::ray::Ray;
 
 /// Why a camera could not be built.
@@ -111,6 +112,28 @@ impl Camera {
         }
     }
 
+    /// The directions of [`Camera::ray_for_pixel`] for the pixels `x0 + i` (lane `i`) of row
+    /// `y`, eight at once: the same operations in the same order, so each lane equals the
+    /// scalar ray's direction bit for bit (tested).
+    #[must_use]
+    pub fn dirs_x8(&self, xs: [u32; LANES], y: u32, width: u32, height: u32) -> Vec3x8 {
+        let (w, h) = (F8::splat(width as f32), F8::splat(height as f32));
+        let x = F8::from(xs.map(|x| x as f32));
+        let u = (F8::splat(2.0) * (x + F8::splat(0.5)) - w) / h;
+        let v = Self::pixel_uv(0.0, y as f32, width, height).y;
+        let a = self.forward * self.zoom;
+        let c = v * self.up;
+        let r = self.right;
+        let d = Vec3x8 {
+            x: F8::splat(a.x) + u * F8::splat(r.x) + F8::splat(c.x),
+            y: F8::splat(a.y) + u * F8::splat(r.y) + F8::splat(c.y),
+            z: F8::splat(a.z) + u * F8::splat(r.z) + F8::splat(c.z),
+        };
+        // glam's `normalize`: `self * (1 / length)`.
+        let inv = F8::ONE / d.length();
+        d * inv
+    }
+
     /// The primary ray through the centre of pixel `(x, y)`.
     #[inline]
     #[must_use]
@@ -199,6 +222,31 @@ mod tests {
         );
         let r = c.ray(Vec2::ZERO);
         assert!(r.dir.dot(c.forward) > 0.999_999);
+    }
+
+    #[test]
+    fn packet_directions_equal_ray_for_pixel_bit_for_bit() {
+        let cams = [
+            Camera::look_at(Vec3::new(1.0, 2.0, -5.0), Vec3::ZERO, Vec3::Y, 1.5).unwrap(),
+            Camera::look_at(Vec3::new(-3.3, 0.7, 4.1), Vec3::new(0.2, 1.0, 0.0), Vec3::Y, 0.8)
+                .unwrap(),
+            Camera::look_at(Vec3::new(0.0, 9.0, 0.01), Vec3::ZERO, Vec3::Y, 2.0).unwrap(),
+        ];
+        for cam in &cams {
+            for (w, h) in [(640, 360), (1280, 720), (37, 19)] {
+                for y in [0, h / 3, h - 1] {
+                    for x0 in (0..w).step_by(8) {
+                        let xs: [u32; LANES] = std::array::from_fn(|i| (x0 + i as u32).min(w - 1));
+                        let got = cam.dirs_x8(xs, y, w, h).to_lanes();
+                        for i in 0..LANES {
+                            let want = cam.ray_for_pixel(xs[i], y, w, h).dir;
+                            assert_eq!(got[i].to_array().map(f32::to_bits),
+                                want.to_array().map(f32::to_bits), "pixel ({}, {y}) of {w}x{h}", xs[i]);
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -60,8 +60,12 @@ pub fn span_rays(
     n: usize,
 ) -> ([Ray; LANES], u32) {
     let n = n.min(LANES);
-    let rays = std::array::from_fn(|i| {
-        camera.ray_for_pixel(x0 + i.min(n.max(1) - 1) as u32, y, width, height)
+    // `Camera::ray_for_pixel` for each lane, the directions in SIMD lanes (bit-equal).
+    let xs = std::array::from_fn(|i| x0 + i.min(n.max(1) - 1) as u32);
+    let dirs = camera.dirs_x8(xs, y, width, height).to_lanes();
+    let rays = dirs.map(|dir| Ray {
+        origin: camera.eye,
+        dir,
     });
     (rays, (1u32 << n) - 1)
 }
