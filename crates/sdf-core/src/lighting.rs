@@ -30,6 +30,9 @@ use std::f32::consts::PI;
 use std::sync::OnceLock;
 
 use glam::Vec3;
+use wide::{CmpEq, CmpGt};
+
+use crate::packet::{Vec3x8, F8};
 
 /// Smallest roughness the GGX terms use: below it the lobe is a near-delta that no finite
 /// sampling of lights can show, and `alpha = roughness²` would approach a division by zero.
@@ -433,6 +436,57 @@ pub fn gamma_22(x: f32) -> f32 {
     // the position inside the bucket.
     let f = (bits & ((1 << GAMMA_SHIFT) - 1)) as f32 * (1.0 / (1 << GAMMA_SHIFT) as f32);
     a + (b - a) * f
+}
+
+/// [`gamma_22`] of eight values, the table looked up once for all of them (bit-equal).
+#[inline]
+#[must_use]
+pub fn gamma_22_x8(x: F8) -> F8 {
+    let table = gamma_table();
+    let x = saturate_x8(x).to_array();
+    F8::from(x.map(|x| {
+        let bits = x.to_bits();
+        let i = (bits >> GAMMA_SHIFT) as usize;
+        let (a, b) = (table[i], table[i + 1]);
+        let f = (bits & ((1 << GAMMA_SHIFT) - 1)) as f32 * (1.0 / (1 << GAMMA_SHIFT) as f32);
+        a + (b - a) * f
+    }))
+}
+
+/// [`saturate`] lane-wise: clamp to `[0, 1]`, NaN becomes 0 (bit-equal).
+#[inline]
+#[must_use]
+pub fn saturate_x8(x: F8) -> F8 {
+    x.cmp_gt(F8::ZERO).blend(x.fast_min(F8::ONE), F8::ZERO)
+}
+
+/// [`reinhard`] lane-wise (bit-equal): NaN and negative become 0, `+∞` becomes 1.
+#[inline]
+#[must_use]
+pub fn reinhard_x8(c: Vec3x8) -> Vec3x8 {
+    let f = |x: F8| {
+        let mapped = x.cmp_gt(F8::ZERO).blend(x / (F8::ONE + x), F8::ZERO);
+        x.cmp_eq(F8::splat(f32::INFINITY)).blend(F8::ONE, mapped)
+    };
+    Vec3x8 {
+        x: f(c.x),
+        y: f(c.y),
+        z: f(c.z),
+    }
+}
+
+/// [`gamma`] lane-wise (bit-equal): the table for 2.2, `powf` per lane otherwise.
+#[inline]
+#[must_use]
+pub fn gamma_x8(c: Vec3x8, g: f32) -> Vec3x8 {
+    if g == 2.2 {
+        return Vec3x8 {
+            x: gamma_22_x8(c.x),
+            y: gamma_22_x8(c.y),
+            z: gamma_22_x8(c.z),
+        };
+    }
+    Vec3x8::from_lanes(&c.to_lanes().map(|c| gamma(c, g)))
 }
 
 /// Gamma encoding: clamp to `[0, 1]` (NaN and negative become 0), then `c^(1/g)` per channel.

@@ -141,8 +141,6 @@ impl<S: Sdf> SceneShader<'_, S> {
                 self.radiance_from(&rays[i], Some((r, n, id)), vis, c)
             };
             *o = match (vignette, scene.effects.vignette) {
-                (Some(factors), _) => scene.effects.display_with(linear, Some(factors[i])),
-                (None, None) => scene.effects.display_with(linear, None),
                 (None, Some(_)) => {
                     let uv01 = Vec2::new(
                         ((x0 + i as u32) as f32 + 0.5) / width as f32,
@@ -150,8 +148,21 @@ impl<S: Sdf> SceneShader<'_, S> {
                     );
                     self.display(linear, uv01)
                 }
+                // Encoded below, eight at once.
+                _ => linear,
             };
             *s = results[i].steps;
+        }
+        // `display_with` of the span in SIMD lanes (bit-equal, lane by lane); lanes past the
+        // span's end repeat its last pixel and are not written back.
+        let n = out.len();
+        if n > 0 && (vignette.is_some() || scene.effects.vignette.is_none()) {
+            let linear = Vec3x8::from_lanes(&std::array::from_fn(|i| out[i.min(n - 1)]));
+            let encoded = scene
+                .effects
+                .display_with_x8(linear, vignette.map(F8::from))
+                .to_lanes();
+            out.copy_from_slice(&encoded[..n]);
         }
     }
 

@@ -2,7 +2,8 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::lighting::{gamma, reinhard};
+use crate::lighting::{gamma, gamma_x8, reinhard, reinhard_x8};
+use crate::packet::{Vec3x8, F8};
 use crate::post::vignette_factor;
 
 /// The lighting model of the talk's sequence (slide ⑥).
@@ -200,6 +201,22 @@ impl Effects {
             linear
         };
         let encoded = gamma(mapped, self.gamma);
+        match vignette {
+            Some(factor) => encoded * factor,
+            None => encoded,
+        }
+    }
+
+    /// [`Self::display_with`] of eight colours at once, lane by lane bit-equal to it.
+    #[inline]
+    #[must_use]
+    pub fn display_with_x8(&self, linear: Vec3x8, vignette: Option<F8>) -> Vec3x8 {
+        let mapped = if self.tone_map {
+            reinhard_x8(linear)
+        } else {
+            linear
+        };
+        let encoded = gamma_x8(mapped, self.gamma);
         match vignette {
             Some(factor) => encoded * factor,
             None => encoded,
