@@ -894,6 +894,34 @@ mod tests {
     }
 
     #[test]
+    fn display_lanes_equal_the_scalar_functions_bit_for_bit() {
+        let specials = [0.0, -0.0, -1.0, 1.0, 7.0, f32::NAN, f32::INFINITY, -f32::INFINITY];
+        let mut values: Vec<f32> = specials.to_vec();
+        values.extend((0..4000).map(|k| (k as f32 / 1000.0).powi(3) - 0.01));
+        for chunk in values.chunks(8).filter(|c| c.len() == 8) {
+            let lanes: [f32; 8] = std::array::from_fn(|i| chunk[i]);
+            let v = Vec3x8 {
+                x: F8::from(lanes),
+                y: F8::from(lanes.map(|x| x * 0.5)),
+                z: F8::from(lanes.map(|x| x * 3.0)),
+            };
+            let scalar = v.to_lanes();
+            for g in [2.2, 1.8] {
+                let got = gamma_x8(reinhard_x8(v), g).to_lanes();
+                for i in 0..8 {
+                    let want = gamma(reinhard(scalar[i]), g);
+                    assert_eq!(
+                        got[i].to_array().map(f32::to_bits),
+                        want.to_array().map(f32::to_bits),
+                        "{:?} gamma {g}",
+                        scalar[i]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn gamma_table_matches_powf() {
         let mut worst = 0.0f32;
         for k in 0..=200_000u32 {
