@@ -6,7 +6,8 @@
 
 use glam::Vec3;
 use rayon::prelude::*;
-use sdf_core::packet::LANES;
+use sdf_core::packet::{Vec3x8, F8, LANES};
+use wide::{i32x8 as I8, CmpEq};
 use sdf_core::shading::{heat_colour, PixelShader};
 use sdf_core::Counters;
 
@@ -61,6 +62,32 @@ pub fn pack(c: Vec3, counters: &mut Counters) -> u32 {
     (q(c.x) << 16) | (q(c.y) << 8) | q(c.z)
 }
 
+/// [`pack`] of up to [`LANES`] colours into `out` (as many as `out` holds), eight at once in
+/// SIMD lanes: the same clamp, scale and truncation, so each word equals `pack`'s (tested),
+/// and the same count of non-finite colours.
+#[inline]
+pub fn pack_span(colours: &[Vec3], out: &mut [u32], counters: &mut Counters) {
+    let n = out.len().min(colours.len()).min(LANES);
+    if n == 0 {
+        return;
+    }
+    let v = Vec3x8::from_lanes(&std::array::from_fn(|i| colours[i.min(n - 1)]));
+    // A component is finite exactly when `x - x` is 0 (NaN and ±inf give NaN).
+    let zero = F8::ZERO;
+    let finite = (v.x - v.x).cmp_eq(zero) & (v.y - v.y).cmp_eq(zero) & (v.z - v.z).cmp_eq(zero);
+    let bad = !(finite.move_mask() as u32) & ((1u32 << n) - 1);
+    counters.nonfinite_pixels += u64::from(bad.count_ones());
+    let q = |x: F8| {
+        let c = finite.blend(x, zero).fast_max(zero).fast_min(F8::ONE);
+        (c * F8::splat(255.0) + F8::splat(0.5)).trunc_int()
+    };
+    let (r, g, b): (I8, I8, I8) = (q(v.x), q(v.y), q(v.z));
+    let words = ((r << 16_i32) | (g << 8_i32) | b).to_array();
+    for (o, w) in out.iter_mut().zip(words).take(n) {
+        *o = w as u32;
+    }
+}
+
 /// Unpack `0x00RRGGBB` into `[r, g, b]`.
 #[inline]
 #[must_use]
@@ -93,13 +120,12 @@ pub fn render_shader<S: PixelShader>(frame: &mut Frame, shader: &S, heat_map: bo
                     &mut steps[..n],
                     &mut c,
                 );
-                for i in 0..n {
-                    let colour = if heat_map {
-                        heat_colour(steps[i] as f32 / budget)
-                    } else {
-                        colours[i]
-                    };
-                    px[i] = pack(colour, &mut c);
+                if heat_map {
+                    for i in 0..n {
+                        px[i] = pack(heat_colour(steps[i] as f32 / budget), &mut c);
+                    }
+                } else {
+                    pack_span(&colours[..n], px, &mut c);
                 }
             }
             c
@@ -119,6 +145,29 @@ pub fn render_scene<S: sdf_core::Sdf>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pack_span_equals_pack_word_for_word() {
+        let specials = [0.0, -0.0, -2.0, 1.0, 1.5, 0.5, f32::NAN, f32::INFINITY];
+        let mut values: Vec<f32> = specials.to_vec();
+        values.extend((0..3000).map(|k| k as f32 / 2900.0 - 0.01));
+        let colours: Vec<Vec3> = values
+            .windows(3)
+            .map(|w| Vec3::new(w[0], w[2], w[1]))
+            .collect();
+        for n in 1..=LANES {
+            let (mut a, mut b) = (Counters::default(), Counters::default());
+            for chunk in colours.chunks(n) {
+                let mut words = [0u32; LANES];
+                pack_span(chunk, &mut words[..chunk.len()], &mut a);
+                for (i, &col) in chunk.iter().enumerate() {
+                    assert_eq!(words[i], pack(col, &mut b), "{col:?}");
+                }
+            }
+            assert_eq!(a.nonfinite_pixels, b.nonfinite_pixels);
+            assert!(a.nonfinite_pixels > 0);
+        }
+    }
 
     #[test]
     fn pack_round_trips_and_sanitises() {

@@ -118,7 +118,11 @@ impl Camera {
     #[must_use]
     pub fn dirs_x8(&self, xs: [u32; LANES], y: u32, width: u32, height: u32) -> Vec3x8 {
         let (w, h) = (F8::splat(width as f32), F8::splat(height as f32));
-        let x = F8::from(xs.map(|x| x as f32));
+        let mut x = [0.0; LANES];
+        for (x, &px) in x.iter_mut().zip(&xs) {
+            *x = px as f32;
+        }
+        let x = F8::from(x);
         let u = (F8::splat(2.0) * (x + F8::splat(0.5)) - w) / h;
         let v = Self::pixel_uv(0.0, y as f32, width, height).y;
         let a = self.forward * self.zoom;

@@ -443,14 +443,15 @@ pub fn gamma_22(x: f32) -> f32 {
 #[must_use]
 pub fn gamma_22_x8(x: F8) -> F8 {
     let table = gamma_table();
-    let x = saturate_x8(x).to_array();
-    F8::from(x.map(|x| {
+    let mut x = saturate_x8(x).to_array();
+    for x in &mut x {
         let bits = x.to_bits();
         let i = (bits >> GAMMA_SHIFT) as usize;
         let (a, b) = (table[i], table[i + 1]);
         let f = (bits & ((1 << GAMMA_SHIFT) - 1)) as f32 * (1.0 / (1 << GAMMA_SHIFT) as f32);
-        a + (b - a) * f
-    }))
+        *x = a + (b - a) * f;
+    }
+    F8::from(x)
 }
 
 /// [`saturate`] lane-wise: clamp to `[0, 1]`, NaN becomes 0 (bit-equal).

@@ -63,10 +63,13 @@ pub fn span_rays(
     // `Camera::ray_for_pixel` for each lane, the directions in SIMD lanes (bit-equal).
     let xs = std::array::from_fn(|i| x0 + i.min(n.max(1) - 1) as u32);
     let dirs = camera.dirs_x8(xs, y, width, height).to_lanes();
-    let rays = dirs.map(|dir| Ray {
+    let mut rays = [Ray {
         origin: camera.eye,
-        dir,
-    });
+        dir: Vec3::Z,
+    }; LANES];
+    for (ray, dir) in rays.iter_mut().zip(dirs) {
+        ray.dir = dir;
+    }
     (rays, (1u32 << n) - 1)
 }
 

@@ -75,6 +75,8 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
     let big = F8::splat(f32::MAX);
     let mut t = start;
     let mut last = big;
+    // `live` as a blend mask, rebuilt only on the steps where a lane stops.
+    let mut live_mask = lane_mask(live);
     let mut packet_evals = 0;
     for step in 1..=settings.max_steps {
         if live == 0 {
@@ -113,9 +115,10 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
                     live &= !(1 << i);
                 }
             }
+            live_mask = lane_mask(live);
         }
         last = finite_d;
-        t = lane_mask(live).blend(next, t);
+        t = live_mask.blend(next, t);
     }
     if live != 0 {
         let (ta, la) = (t.to_array(), last.to_array());

@@ -233,10 +233,10 @@ impl<S: Sdf> SceneShader<'_, S> {
                 && RenderPlan::bit(self.plan.specular, self.material_index(ids[i]))
         });
         let ambient = (Vec3x8::splat(e.ambient) * albedo).to_lanes();
-        let mut out: [LightTerms; LANES] = std::array::from_fn(|i| LightTerms {
-            ambient: ambient[i],
-            ..LightTerms::default()
-        });
+        let mut out = [LightTerms::default(); LANES];
+        for (t, &a) in out.iter_mut().zip(&ambient) {
+            t.ambient = a;
+        }
         let (zero, one) = (F8::ZERO, F8::ONE);
         let saturate = |x: F8| x.cmp_gt(zero).blend(x.fast_min(one), zero);
         for (l, light) in scene.lights.iter().enumerate().take(self.plan.lights) {
@@ -282,13 +282,13 @@ impl<S: Sdf> SceneShader<'_, S> {
                     z: ok.blend(s.z / len, v.z),
                 };
                 let (ndh, ndl) = (saturate(n.dot(h)).to_array(), n_dot_l.to_array());
-                let highlight = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                let mut highlight = [0.0; LANES];
+                for (i, h) in highlight.iter_mut().enumerate() {
                     if shiny[i] && ndl[i] > 0.0 {
-                        ndh[i].powf(sanitize_shininess(mats[i].shininess))
-                    } else {
-                        0.0
+                        *h = ndh[i].powf(sanitize_shininess(mats[i].shininess));
                     }
-                }));
+                }
+                let highlight = F8::from(highlight);
                 let with = diffuse + specular * highlight;
                 let mask = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
                     if shiny[i] {
@@ -344,12 +344,12 @@ impl<S: Sdf> SceneShader<'_, S> {
         let steps = scene.effects.shadow_steps;
         let rules = SoftShadowSettings::default();
         for light in 0..self.plan.lights {
-            let lane: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| {
-                let reaches = lit & (1 << i) != 0 && terms[i].lit & (1 << light) != 0;
-                reaches
-                    .then(|| self.shadow_query(light, points[i], normals[i], &terms[i]))
-                    .flatten()
-            });
+            let mut lane: [Option<ShadowQuery>; LANES] = [None; LANES];
+            for (i, q) in lane.iter_mut().enumerate() {
+                if lit & (1 << i) != 0 && terms[i].lit & (1 << light) != 0 {
+                    *q = self.shadow_query(light, points[i], normals[i], &terms[i]);
+                }
+            }
             if lane.iter().all(Option::is_none) {
                 continue;
             }
