@@ -232,8 +232,13 @@ mod tests {
     fn packet_directions_equal_ray_for_pixel_bit_for_bit() {
         let cams = [
             Camera::look_at(Vec3::new(1.0, 2.0, -5.0), Vec3::ZERO, Vec3::Y, 1.5).unwrap(),
-            Camera::look_at(Vec3::new(-3.3, 0.7, 4.1), Vec3::new(0.2, 1.0, 0.0), Vec3::Y, 0.8)
-                .unwrap(),
+            Camera::look_at(
+                Vec3::new(-3.3, 0.7, 4.1),
+                Vec3::new(0.2, 1.0, 0.0),
+                Vec3::Y,
+                0.8,
+            )
+            .unwrap(),
             Camera::look_at(Vec3::new(0.0, 9.0, 0.01), Vec3::ZERO, Vec3::Y, 2.0).unwrap(),
         ];
         for cam in &cams {
@@ -244,8 +249,12 @@ mod tests {
                         let got = cam.dirs_x8(xs, y, w, h).to_lanes();
                         for i in 0..LANES {
                             let want = cam.ray_for_pixel(xs[i], y, w, h).dir;
-                            assert_eq!(got[i].to_array().map(f32::to_bits),
-                                want.to_array().map(f32::to_bits), "pixel ({}, {y}) of {w}x{h}", xs[i]);
+                            assert_eq!(
+                                got[i].to_array().map(f32::to_bits),
+                                want.to_array().map(f32::to_bits),
+                                "pixel ({}, {y}) of {w}x{h}",
+                                xs[i]
+                            );
                         }
                     }
                 }

@@ -896,7 +896,16 @@ mod tests {
 
     #[test]
     fn display_lanes_equal_the_scalar_functions_bit_for_bit() {
-        let specials = [0.0, -0.0, -1.0, 1.0, 7.0, f32::NAN, f32::INFINITY, -f32::INFINITY];
+        let specials = [
+            0.0,
+            -0.0,
+            -1.0,
+            1.0,
+            7.0,
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+        ];
         let mut values: Vec<f32> = specials.to_vec();
         values.extend((0..4000).map(|k| (k as f32 / 1000.0).powi(3) - 0.01));
         for chunk in values.chunks(8).filter(|c| c.len() == 8) {
