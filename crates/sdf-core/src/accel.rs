@@ -159,6 +159,35 @@ fn set_analytic(r: &mut MarchResult, t_floor: f32, steps: u32, max_distance: f32
     r.distance = if hit { 0.0 } else { f32::MAX };
 }
 
+/// The part of the ray `ro + t·rd` from where it enters the first of `parts` to where it
+/// leaves the last ([`Aabb::ray_interval`] of each, combined), or `None` when it meets none.
+#[must_use]
+pub fn parts_interval(parts: &[Aabb], ro: Vec3, rd: Vec3) -> Option<(f32, f32)> {
+    parts
+        .iter()
+        .filter_map(|b| b.ray_interval(ro, rd))
+        .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))
+}
+
+/// [`parts_interval`] for eight rays, with [`Aabb::ray_interval_x8`] per box: `(t0, t1, mask
+/// of the lanes that meet some box)`.
+#[inline]
+#[must_use]
+pub fn parts_interval_x8(parts: &[Aabb], o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
+    let (mut lo, mut hi, mut any) = (F8::splat(f32::INFINITY), F8::splat(-f32::INFINITY), 0);
+    for part in parts {
+        let (t0, t1, hit) = part.ray_interval_x8(o, d);
+        if hit == 0 {
+            continue;
+        }
+        let m = t0.cmp_le(t1);
+        lo = m.blend(lo.fast_min(t0), lo);
+        hi = m.blend(hi.fast_max(t1), hi);
+        any |= hit;
+    }
+    (lo, hi, any)
+}
+
 /// The plain march of one lane (its origin is below the floor): rare, kept out of line.
 #[cold]
 #[inline(never)]
@@ -211,7 +240,10 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
         None => (inf, 0),
     };
     let limit = t_floor.fast_min(F8::from(*reach));
-    let (t0, t1, through) = layout.bounds.ray_interval_x8(o, d);
+    let (t0, t1, through) = match sdf.layout_parts() {
+        [] => layout.bounds.ray_interval_x8(o, d),
+        parts => parts_interval_x8(parts, o, d),
+    };
     let enters = through & t0.cmp_lt(limit).move_mask() as u32;
     let active = active & ((1 << LANES) - 1);
     let marched = active & enters & !below;
@@ -265,7 +297,11 @@ pub fn march_layout<S: Sdf + ?Sized>(
         _ => f32::INFINITY,
     };
     let limit = t_floor.min(settings.max_distance);
-    match layout.bounds.ray_interval(ray.origin, ray.dir) {
+    let interval = match sdf.layout_parts() {
+        [] => layout.bounds.ray_interval(ray.origin, ray.dir),
+        parts => parts_interval(parts, ray.origin, ray.dir),
+    };
+    match interval {
         Some((t0, t1)) if t0 < limit => {
             let inside = MarchSettings {
                 max_distance: t1.min(limit) - t0,
@@ -346,6 +382,48 @@ pub fn layout_violation<S: Sdf + ?Sized>(
         }
         let d = sdf.distance(p) * lipschitz;
         let allowed = to_box.min(to_floor);
+        if d < allowed - 1e-5 {
+            return Some((p, d, allowed));
+        }
+    }
+    None
+}
+
+/// [`layout_violation`] for [`Sdf::layout_parts`]: sample `n` points of `region` above the
+/// floor and outside every box of `parts`, and return the first where the scene's distance
+/// (times `lipschitz`) is smaller than both the floor's and the nearest box's distance, i.e.
+/// where some surface could lie outside the boxes. For tests.
+#[must_use]
+pub fn parts_violation<S: Sdf + ?Sized>(
+    sdf: &S,
+    floor: Option<f32>,
+    parts: &[Aabb],
+    region: Aabb,
+    n: u32,
+    lipschitz: f32,
+) -> Option<(Vec3, f32, f32)> {
+    let mut seed = 0x2545_f491_u32;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32
+    };
+    for _ in 0..n {
+        let p = region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd());
+        if parts.iter().any(|b| b.contains(p)) {
+            continue;
+        }
+        let to_parts = parts
+            .iter()
+            .map(|b| (b.min - p).max(p - b.max).max(Vec3::ZERO).length())
+            .fold(f32::INFINITY, f32::min);
+        let to_floor = floor.map_or(f32::INFINITY, |h| p.y - h);
+        if to_floor < 0.0 {
+            continue;
+        }
+        let d = sdf.distance(p) * lipschitz;
+        let allowed = to_parts.min(to_floor);
         if d < allowed - 1e-5 {
             return Some((p, d, allowed));
         }

@@ -8,7 +8,7 @@
 
 use glam::Vec3;
 
-use crate::accel::Layout;
+use crate::accel::{Aabb, Layout};
 use crate::packet::{Vec3x8, F8, LANES};
 
 /// Index of a material in a scene's material table; `0` is the default material.
@@ -59,6 +59,15 @@ pub trait Sdf: Sync {
     #[inline]
     fn layout(&self) -> Option<Layout> {
         None
+    }
+
+    /// Boxes inside the layout's box that hold every surface but the floor between them, or
+    /// none (the default: the layout's box itself). A ray is marched from where it enters the
+    /// first of them to where it leaves the last, and not at all when it meets none, so rays
+    /// that pass between the objects cost no evaluation.
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        &[]
     }
 
     /// The materials at eight points (lane `i` equals `sample(p[i]).material`). The default

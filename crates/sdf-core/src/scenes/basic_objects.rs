@@ -38,6 +38,22 @@ impl BasicObjects {
     pub const BOX_CENTRE: Vec3 = Vec3::new(2.2, 0.65, 0.0);
     /// Half extents of the box.
     pub const BOX_HALF: Vec3 = Vec3::splat(0.65);
+    /// A box around each object, 0.01 larger on every side (the layout's parts: a ray that
+    /// passes between the objects is not marched).
+    pub const PARTS: [Aabb; 3] = [
+        Self::around(Self::SPHERE_CENTRE, Vec3::splat(Self::SPHERE_RADIUS)),
+        Self::around(Self::CYLINDER_CENTRE, Vec3::new(0.45, 1.4, 0.45)),
+        Self::around(Self::BOX_CENTRE, Self::BOX_HALF),
+    ];
+
+    /// The box `centre ± (half + 0.01)`.
+    const fn around(c: Vec3, h: Vec3) -> Aabb {
+        let m = 0.01;
+        Aabb::new(
+            Vec3::new(c.x - h.x - m, c.y - h.y - m, c.z - h.z - m),
+            Vec3::new(c.x + h.x + m, c.y + h.y + m, c.z + h.z + m),
+        )
+    }
 
     /// The view of the talk's screenshot: slightly above, looking at the three objects.
     #[must_use]
@@ -76,15 +92,16 @@ impl Sdf for BasicObjects {
     /// The floor `y = 0` and a box around the sphere, cylinder and cube (grown by 0.01).
     #[inline]
     fn layout(&self) -> Option<Layout> {
-        let c = |centre: Vec3, half: Vec3| Aabb::new(centre - half, centre + half);
-        let bounds = c(Self::SPHERE_CENTRE, Vec3::splat(Self::SPHERE_RADIUS))
-            .union(c(Self::CYLINDER_CENTRE, Vec3::new(0.45, 1.4, 0.45)))
-            .union(c(Self::BOX_CENTRE, Self::BOX_HALF))
-            .grown(0.01);
+        let [a, b, c] = Self::PARTS;
         Some(Layout {
             floor: Some(0.0),
-            bounds,
+            bounds: a.union(b).union(c),
         })
+    }
+
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        &Self::PARTS
     }
 
     const SIMD: bool = true;
@@ -188,7 +205,7 @@ impl BasicObjects {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accel::{layout_violation, Aabb};
+    use crate::accel::{layout_violation, parts_violation};
 
     #[test]
     fn layout_is_a_bound() {
@@ -198,6 +215,26 @@ mod tests {
             layout_violation(&BasicObjects, &layout, region, 200_000, 1.0),
             None
         );
+        // Each object in its own box, the floor aside.
+        let parts = BasicObjects.layout_parts();
+        assert_eq!(parts.len(), 3);
+        assert_eq!(
+            parts_violation(&BasicObjects, layout.floor, parts, region, 200_000, 1.0),
+            None
+        );
+        assert!(parts
+            .iter()
+            .all(|p| layout.bounds.contains(p.min) && layout.bounds.contains(p.max)));
+        let without_cube = &parts[..2];
+        assert!(parts_violation(
+            &BasicObjects,
+            layout.floor,
+            without_cube,
+            region,
+            200_000,
+            1.0
+        )
+        .is_some());
         // The check is real: a box that misses the cube is caught.
         let small = Layout {
             bounds: Aabb::new(layout.bounds.min, Vec3::new(1.0, 3.0, 2.0)),
