@@ -131,6 +131,14 @@ impl<S: Sdf> SceneShader<'_, S> {
                     }
                 }
                 sum
+            } else if direct_only
+                && (r.outcome == Outcome::Miss
+                    || (r.outcome == Outcome::StepLimit && !Self::nearly_hit(&r)))
+            {
+                // A primary miss with nothing after the direct light: `radiance_from` returns
+                // the sky along the ray (times a throughput of one), counted the same way.
+                c.primary(&r);
+                scene.effects.sky.colour(rays[i].dir)
             } else {
                 let n = normals.map(|n| n[i]);
                 let vis = if replay && normals.is_some() {
