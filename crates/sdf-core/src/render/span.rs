@@ -93,7 +93,7 @@ impl<S: Sdf> SceneShader<'_, S> {
             let plain = (0..LANES)
                 .any(|i| lit & (1 << i) != 0 && scene.material(materials[i]).procedural.is_some());
             if self.light_terms_have_packet_form() && !plain {
-                terms = self.light_terms_x8(&points, &normals, &views, &materials);
+                self.light_terms_x8(&points, &normals, &views, &materials, &mut terms);
             } else {
                 for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
                     let mut uncounted = Counters::default();
@@ -225,7 +225,8 @@ impl<S: Sdf> SceneShader<'_, S> {
         normals: &[Vec3; LANES],
         views: &[Vec3; LANES],
         ids: &[u16; LANES],
-    ) -> [LightTerms; LANES] {
+        out: &mut [LightTerms; LANES],
+    ) {
         let scene = self.scene;
         let e = &scene.effects;
         let (p, n, v) = (
@@ -241,9 +242,11 @@ impl<S: Sdf> SceneShader<'_, S> {
                 && RenderPlan::bit(self.plan.specular, self.material_index(ids[i]))
         });
         let ambient = (Vec3x8::splat(e.ambient) * albedo).to_lanes();
-        let mut out = [LightTerms::default(); LANES];
         for (t, &a) in out.iter_mut().zip(&ambient) {
-            t.ambient = a;
+            *t = LightTerms {
+                ambient: a,
+                ..LightTerms::default()
+            };
         }
         let (zero, one) = (F8::ZERO, F8::ONE);
         let saturate = |x: F8| x.cmp_gt(zero).blend(x.fast_min(one), zero);
@@ -332,7 +335,6 @@ impl<S: Sdf> SceneShader<'_, S> {
                 }
             }
         }
-        out
     }
 
     /// Answer the shadow rays a span's shading asks for, one packet march per light, and
