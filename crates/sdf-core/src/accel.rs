@@ -112,16 +112,22 @@ impl Aabb {
     #[inline]
     #[must_use]
     pub fn ray_interval_x8(&self, o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
-        let tiny = F8::splat(1e-30);
-        let axis = |o: F8, d: F8, lo: f32, hi: f32| {
-            let d = d.cmp_eq(F8::ZERO).blend(tiny, d);
-            let a = (F8::splat(lo) - o) / d;
-            let b = (F8::splat(hi) - o) / d;
+        self.ray_interval_inv_x8(o, inverse_dir_x8(d))
+    }
+
+    /// [`Aabb::ray_interval_x8`] from the reciprocal directions ([`inverse_dir_x8`]), which
+    /// several boxes can share: multiplications instead of divisions (within an ulp or two).
+    #[inline]
+    #[must_use]
+    pub fn ray_interval_inv_x8(&self, o: Vec3x8, inv: Vec3x8) -> (F8, F8, u32) {
+        let axis = |o: F8, inv: F8, lo: f32, hi: f32| {
+            let a = (F8::splat(lo) - o) * inv;
+            let b = (F8::splat(hi) - o) * inv;
             (a.fast_min(b), a.fast_max(b))
         };
-        let (nx, fx) = axis(o.x, d.x, self.min.x, self.max.x);
-        let (ny, fy) = axis(o.y, d.y, self.min.y, self.max.y);
-        let (nz, fz) = axis(o.z, d.z, self.min.z, self.max.z);
+        let (nx, fx) = axis(o.x, inv.x, self.min.x, self.max.x);
+        let (ny, fy) = axis(o.y, inv.y, self.min.y, self.max.y);
+        let (nz, fz) = axis(o.z, inv.z, self.min.z, self.max.z);
         let t0 = nx.fast_max(ny).fast_max(nz).fast_max(F8::ZERO);
         let t1 = fx.fast_min(fy).fast_min(fz);
         (t0, t1, t0.cmp_le(t1).move_mask() as u32)
@@ -169,14 +175,29 @@ pub fn parts_interval(parts: &[Aabb], ro: Vec3, rd: Vec3) -> Option<(f32, f32)> 
         .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))
 }
 
+/// `1 / d` per component, an exact 0 replaced by `1e-30` first: the slab test's reciprocal
+/// direction, finite in every lane.
+#[inline]
+#[must_use]
+pub fn inverse_dir_x8(d: Vec3x8) -> Vec3x8 {
+    let tiny = F8::splat(1e-30);
+    let inv = |d: F8| F8::ONE / d.cmp_eq(F8::ZERO).blend(tiny, d);
+    Vec3x8 {
+        x: inv(d.x),
+        y: inv(d.y),
+        z: inv(d.z),
+    }
+}
+
 /// [`parts_interval`] for eight rays, with [`Aabb::ray_interval_x8`] per box: `(t0, t1, mask
 /// of the lanes that meet some box)`.
 #[inline]
 #[must_use]
 pub fn parts_interval_x8(parts: &[Aabb], o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
     let (mut lo, mut hi, mut any) = (F8::splat(f32::INFINITY), F8::splat(-f32::INFINITY), 0);
+    let inv = inverse_dir_x8(d);
     for part in parts {
-        let (t0, t1, hit) = part.ray_interval_x8(o, d);
+        let (t0, t1, hit) = part.ray_interval_inv_x8(o, inv);
         if hit == 0 {
             continue;
         }
