@@ -354,21 +354,27 @@ impl Sdf for BooleansScene {
         let frame = {
             let q = p - Self::FRAME_CENTRE;
             let bound = sd_box_x8(q, Vec3::splat(Self::FRAME_HALF));
-            let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
-            let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
-            object(bound, cube.fast_max(-bars))
+            object_x8(bound, margin, || {
+                let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
+                let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
+                cube.fast_max(-bars)
+            })
         };
         let cube = {
             let q = p - Self::CUBE_CENTRE;
             let cube = sd_box_x8(q, Vec3::splat(Self::CUBE_HALF));
-            let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
-            object(cube, cube.fast_max(-bars))
+            object_x8(cube, margin, || {
+                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
+                cube.fast_max(-bars)
+            })
         };
         let sphere = {
             let q = p - Self::SPHERE_CENTRE;
             let sphere = sd_sphere_x8(q, Self::SPHERE_RADIUS);
-            let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
-            object(sphere, sphere.fast_max(-bars))
+            object_x8(sphere, margin, || {
+                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
+                sphere.fast_max(-bars)
+            })
         };
         let mut d = sd_plane_x8(p, 0.0)
             .fast_min(frame)
@@ -447,6 +453,19 @@ mod layout_tests {
                 }
             }
         }
+    }
+}
+
+/// `object` of the packet path: the bounding shape's distance in lanes farther than `margin`
+/// from it, the exact field elsewhere. When every lane is far, the exact field is not
+/// computed at all (the blend would pick `bound` in every lane anyway).
+#[inline(always)]
+fn object_x8(bound: F8, margin: F8, exact: impl FnOnce() -> F8) -> F8 {
+    let far = bound.cmp_gt(margin);
+    if far.move_mask() == 0xff {
+        bound
+    } else {
+        far.blend(bound, exact())
     }
 }
 
