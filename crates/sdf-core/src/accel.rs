@@ -18,7 +18,8 @@ use glam::Vec3;
 use wide::{CmpEq, CmpGe, CmpLe, CmpLt};
 
 use crate::march::{march, march_along, MarchResult, MarchSettings, Outcome};
-use crate::packet::{march_x8_between, Vec3x8, F8, LANES};
+use crate::packet::{march_x8_between, sd_plane_x8, Vec3x8, F8, LANES};
+use crate::primitives::sd_plane;
 use crate::ray::Ray;
 use crate::sdf::Sdf;
 use crate::shadows::{shadow_ray, ShadowRay};
@@ -173,6 +174,40 @@ pub fn parts_interval(parts: &[Aabb], ro: Vec3, rd: Vec3) -> Option<(f32, f32)> 
         .iter()
         .filter_map(|b| b.ray_interval(ro, rd))
         .reduce(|(a0, a1), (b0, b1)| (a0.min(b0), a1.max(b1)))
+}
+
+/// The distance from each lane's point to the nearest of `parts` (0 inside one): every
+/// surface inside the boxes is at least this far from it.
+#[inline]
+#[must_use]
+pub fn parts_distance_x8(parts: &[Aabb], p: Vec3x8) -> F8 {
+    let mut d = F8::splat(f32::INFINITY);
+    for b in parts {
+        let c = (b.min + b.max) * 0.5;
+        let h = (b.max - b.min) * 0.5;
+        let q = (p - c).abs() - h;
+        d = d.fast_min(q.max_scalar(0.0).length());
+    }
+    d
+}
+
+/// The layout's floor alone, `y = floor`, as a scene: the normals of floor points that
+/// [`Sdf::floor_alone_x8`] vouches for are taken from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloorPlane(pub f32);
+
+impl Sdf for FloorPlane {
+    #[inline]
+    fn distance(&self, p: Vec3) -> f32 {
+        sd_plane(p, self.0)
+    }
+
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        sd_plane_x8(p, self.0)
+    }
 }
 
 /// `1 / d` per component, an exact 0 replaced by `1e-30` first: the slab test's reciprocal

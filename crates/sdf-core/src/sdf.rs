@@ -70,6 +70,16 @@ pub trait Sdf: Sync {
         &[]
     }
 
+    /// The lanes where, everywhere within `radius` of `p`, the scene's distance is the layout
+    /// floor's `p.y - floor` bit for bit (every other surface is farther than the floor), and
+    /// the floor's material: a floor point's normal is then the plane's, and the rest of the
+    /// scene need not be evaluated for it. The default knows no such lane (`0`).
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        let _ = (p, radius);
+        (0, 0)
+    }
+
     /// The materials at eight points (lane `i` equals `sample(p[i]).material`). The default
     /// samples lane by lane; scenes with a packet form override it.
     #[inline]

@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 use wide::{CmpGt, CmpLt};
 
 use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
-use crate::accel::{march_layout_x8, textbook};
+use crate::accel::{march_layout_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
 use crate::march::Outcome;
@@ -66,12 +66,36 @@ impl<S: Sdf> SceneShader<'_, S> {
         let ends: [Vec3; LANES] = std::array::from_fn(|i| rays[i].at(results[i].t));
         let views: [Vec3; LANES] = std::array::from_fn(|i| -rays[i].dir);
         let at = Vec3x8::from_lanes(&ends);
+        // Where every surface lane lies on the floor far from the objects, the scene's field
+        // around it is the floor plane's, bit for bit (`Sdf::floor_alone_x8`): its normal and
+        // material come from the plane without evaluating the objects.
+        let mut surface_lanes = 0u32;
+        for (i, r) in results.iter().enumerate().take(out.len()) {
+            if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
+                surface_lanes |= 1 << i;
+            }
+        }
+        let floor = match scene.sdf.layout().and_then(|l| l.floor) {
+            Some(h) if surfaces => {
+                let (alone, id) = scene.sdf.floor_alone_x8(at, 2.0 * DEFAULT_NORMAL_STEP);
+                (alone & surface_lanes == surface_lanes).then_some((h, id))
+            }
+            _ => None,
+        };
         let normals = (wants_normal && surfaces).then(|| {
             let back = Vec3x8::from_lanes(&views);
-            normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+            let h = DEFAULT_NORMAL_STEP;
+            match floor {
+                Some((y, _)) => normal_x8(&FloorPlane(y), at, scene.normals, h, back),
+                None => normal_x8(&scene.sdf, at, scene.normals, h, back),
+            }
+            .to_lanes()
         });
         // Their materials, eight at once (`Sdf::material_x8`, equal to `sample`'s).
-        let materials = surfaces.then(|| scene.sdf.material_x8(at));
+        let materials = surfaces.then(|| match floor {
+            Some((_, id)) => [id; LANES],
+            None => scene.sdf.material_x8(at),
+        });
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
         let mut terms = [LightTerms::default(); LANES];
         let mut lit = 0u32;

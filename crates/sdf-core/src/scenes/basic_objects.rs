@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{parts_distance_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -12,7 +12,7 @@ use crate::packet::{sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_sphere_x8,
 use crate::primitives::{sd_box, sd_capped_cylinder, sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
-use wide::CmpLt;
+use wide::{CmpGt, CmpLt};
 
 /// Chapter 2's scene, the slide "Basic Objects": a floor plane, a sphere, a (capped)
 /// cylinder and a box, each with its own material id.
@@ -102,6 +102,16 @@ impl Sdf for BasicObjects {
     #[inline]
     fn layout_parts(&self) -> &[Aabb] {
         &Self::PARTS
+    }
+
+    /// Within `radius` of `p` the floor is at most `p.y + radius` away and every object at
+    /// least its box's distance minus `radius` (the shapes are exact): where the second is
+    /// larger (with a margin for rounding), `min` picks the floor's distance bit for bit.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        let floor = sd_plane_x8(p, 0.0) + F8::splat(radius + 1e-3);
+        let objects = parts_distance_x8(&Self::PARTS, p) - F8::splat(radius);
+        (objects.cmp_gt(floor).move_mask() as u32, Self::FLOOR)
     }
 
     const SIMD: bool = true;
@@ -206,6 +216,42 @@ impl BasicObjects {
 mod tests {
     use super::*;
     use crate::accel::{layout_violation, parts_violation};
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit() {
+        let mut seed = 77u32;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32
+        };
+        let radius = 0.02;
+        let (mut claimed, mut refused) = (0, 0);
+        for _ in 0..4000 {
+            // Points on and just above the floor, all over the scene.
+            let p: [Vec3; 8] = std::array::from_fn(|_| {
+                Vec3::new(rnd() * 10.0 - 5.0, rnd() * 0.01, rnd() * 8.0 - 3.0)
+            });
+            let (alone, id) = BasicObjects.floor_alone_x8(Vec3x8::from_lanes(&p), radius);
+            assert_eq!(id, BasicObjects::FLOOR);
+            for (i, &p) in p.iter().enumerate() {
+                if alone & (1 << i) == 0 {
+                    refused += 1;
+                    continue;
+                }
+                claimed += 1;
+                for k in 0..16 {
+                    let a = k as f32 * 0.4;
+                    let o = Vec3::new(a.cos(), (a * 1.7).sin(), a.sin()) * radius * 0.99;
+                    let s = BasicObjects.sample(p + o);
+                    assert_eq!(s.distance.to_bits(), sd_plane(p + o, 0.0).to_bits(), "{p}");
+                    assert_eq!(s.material, BasicObjects::FLOOR);
+                }
+            }
+        }
+        assert!(claimed > 20_000 && refused > 1_000, "{claimed} {refused}");
+    }
 
     #[test]
     fn layout_is_a_bound() {
