@@ -20,7 +20,7 @@ use crate::packet::{sd_box_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, Vec3x
 use crate::primitives::{sd_box, sd_plane, sd_round_box, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
-use wide::CmpGt;
+use wide::{CmpGe, CmpGt, CmpLe, CmpLt};
 
 /// The boolean-operations scene; its fields are the operator, smooth variant and `k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -342,57 +342,43 @@ impl Sdf for BooleansScene {
                 self.distance(lanes[i])
             }));
         }
-        let margin = F8::splat(Self::BOUNDING_MARGIN);
-        // `object`: the bounding shape's distance far away, the object's own near it.
-        let object = |bound: F8, exact: F8| bound.cmp_gt(margin).blend(bound, exact);
-        let cross = |q: Vec3x8, w: f32, len: f32| {
-            let x = sd_box_x8(q, Vec3::new(len, w, w));
-            let y = sd_box_x8(q, Vec3::new(w, len, w));
-            let z = sd_box_x8(q, Vec3::new(w, w, len));
-            x.fast_min(y).fast_min(z)
-        };
-        let frame = {
-            let q = p - Self::FRAME_CENTRE;
-            let bound = sd_box_x8(q, Vec3::splat(Self::FRAME_HALF));
-            object_x8(bound, margin, || {
-                let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
-                let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
-                cube.fast_max(-bars)
-            })
-        };
-        let cube = {
-            let q = p - Self::CUBE_CENTRE;
-            let cube = sd_box_x8(q, Vec3::splat(Self::CUBE_HALF));
-            object_x8(cube, margin, || {
-                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
-                cube.fast_max(-bars)
-            })
-        };
-        let sphere = {
-            let q = p - Self::SPHERE_CENTRE;
-            let sphere = sd_sphere_x8(q, Self::SPHERE_RADIUS);
-            object_x8(sphere, margin, || {
-                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
-                sphere.fast_max(-bars)
-            })
-        };
-        let mut d = sd_plane_x8(p, 0.0)
-            .fast_min(frame)
-            .fast_min(cube)
-            .fast_min(sphere);
-        for i in 0..3 {
-            let q = p - Self::PAIR_CENTRES[i];
-            let off = Self::PAIR_AXIS * Self::PAIR_OFFSETS[i];
-            let a = sd_sphere_x8(q + off, Self::PAIR_RADIUS);
-            let b = sd_sphere_x8(q - off, Self::PAIR_RADIUS);
-            let (bound, exact) = match self.op {
-                BoolOp::Union => (a.fast_min(b) - F8::ZERO, a.fast_min(b)),
-                BoolOp::Subtract => (a, a.fast_max(-b)),
-                BoolOp::Intersect => (a.fast_max(b), a.fast_max(b)),
-            };
-            d = d.fast_min(object(bound, exact));
+        let (floor, objects, _) = self.objects_x8(p);
+        let mut d = floor
+            .fast_min(objects[0])
+            .fast_min(objects[1])
+            .fast_min(objects[2]);
+        for &pair in &objects[3..] {
+            d = d.fast_min(pair);
         }
         d
+    }
+
+    /// `sample`'s material in SIMD lanes (sharp operators; smooth kinds lane by lane): the
+    /// same chain of unions over the same distances as [`Sdf::distance_x8`], a later shape
+    /// winning only where it is strictly nearer.
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; 8] {
+        if self.k() > 0.0 && self.k().is_finite() {
+            let lanes = p.to_lanes();
+            return std::array::from_fn(|i| self.sample(lanes[i]).material);
+        }
+        let (floor, objects, pair_ids) = self.objects_x8(p);
+        let mut d = floor;
+        let mut id = F8::splat(f32::from(Self::FLOOR));
+        let ids = [
+            F8::splat(f32::from(Self::FRAME)),
+            F8::splat(f32::from(Self::CUBE)),
+            F8::splat(f32::from(Self::SPHERE)),
+            pair_ids[0],
+            pair_ids[1],
+            pair_ids[2],
+        ];
+        for (dist, which) in objects.into_iter().zip(ids) {
+            let nearer = dist.cmp_lt(d);
+            d = nearer.blend(dist, d);
+            id = nearer.blend(which, id);
+        }
+        id.to_array().map(|x| x as MaterialId)
     }
 
     /// The floor `y = 0` and the box around the frame, the cut cube and sphere and the three
@@ -456,6 +442,74 @@ mod layout_tests {
     }
 }
 
+impl BooleansScene {
+    /// The packet path's pieces (sharp operators): the floor's distance, the frame's, the cut
+    /// cube's, the cut sphere's and the three pairs' (each the bounding shape's far from the
+    /// object, its own near it), and each pair's material as `pair` chooses it.
+    #[inline]
+    fn objects_x8(&self, p: Vec3x8) -> (F8, [F8; 6], [F8; 3]) {
+        let margin = F8::splat(Self::BOUNDING_MARGIN);
+        // `object`: the bounding shape's distance far away, the object's own near it.
+        let object = |bound: F8, exact: F8| bound.cmp_gt(margin).blend(bound, exact);
+        let cross = |q: Vec3x8, w: f32, len: f32| {
+            let x = sd_box_x8(q, Vec3::new(len, w, w));
+            let y = sd_box_x8(q, Vec3::new(w, len, w));
+            let z = sd_box_x8(q, Vec3::new(w, w, len));
+            x.fast_min(y).fast_min(z)
+        };
+        let frame = {
+            let q = p - Self::FRAME_CENTRE;
+            let bound = sd_box_x8(q, Vec3::splat(Self::FRAME_HALF));
+            object_x8(bound, margin, || {
+                let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
+                let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
+                cube.fast_max(-bars)
+            })
+        };
+        let cube = {
+            let q = p - Self::CUBE_CENTRE;
+            let cube = sd_box_x8(q, Vec3::splat(Self::CUBE_HALF));
+            object_x8(cube, margin, || {
+                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
+                cube.fast_max(-bars)
+            })
+        };
+        let sphere = {
+            let q = p - Self::SPHERE_CENTRE;
+            let sphere = sd_sphere_x8(q, Self::SPHERE_RADIUS);
+            object_x8(sphere, margin, || {
+                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
+                sphere.fast_max(-bars)
+            })
+        };
+        let mut pairs = [F8::ZERO; 3];
+        let mut pair_ids = [F8::ZERO; 3];
+        let (id_a, id_b) = (
+            F8::splat(f32::from(Self::PAIR_A)),
+            F8::splat(f32::from(Self::PAIR_B)),
+        );
+        for i in 0..3 {
+            let q = p - Self::PAIR_CENTRES[i];
+            let off = Self::PAIR_AXIS * Self::PAIR_OFFSETS[i];
+            let a = sd_sphere_x8(q + off, Self::PAIR_RADIUS);
+            let b = sd_sphere_x8(q - off, Self::PAIR_RADIUS);
+            let (bound, exact, first) = match self.op {
+                BoolOp::Union => (a.fast_min(b) - F8::ZERO, a.fast_min(b), a.cmp_le(b)),
+                BoolOp::Subtract => (a, a.fast_max(-b), a.cmp_ge(-b)),
+                BoolOp::Intersect => (a.fast_max(b), a.fast_max(b), a.cmp_ge(b)),
+            };
+            pairs[i] = object(bound, exact);
+            // Far from the pair `sample` names it A; near it, the operand `pair` picks.
+            let far = bound.cmp_gt(margin);
+            pair_ids[i] = far.blend(id_a, first.blend(id_a, id_b));
+        }
+        (
+            sd_plane_x8(p, 0.0),
+            [frame, cube, sphere, pairs[0], pairs[1], pairs[2]],
+            pair_ids,
+        )
+    }
+}
 /// `object` of the packet path: the bounding shape's distance in lanes farther than `margin`
 /// from it, the exact field elsewhere. When every lane is far, the exact field is not
 /// computed at all (the blend would pick `bound` in every lane anyway).
