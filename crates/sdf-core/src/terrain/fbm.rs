@@ -57,6 +57,14 @@ impl FbmTerrain {
     pub fn base(&self) -> f32 {
         self.base
     }
+
+    /// The octave-prefix bound's constants `(T_k, 1 / sqrt(1 + L_k²))`.
+    #[must_use]
+    pub(crate) fn prefix_constants(
+        &self,
+    ) -> (&[f32; MAX_OCTAVES as usize], &[f32; MAX_OCTAVES as usize]) {
+        (&self.tail, &self.inv_slope)
+    }
 }
 
 impl HeightField for FbmTerrain {

@@ -23,11 +23,13 @@ use glam::{Vec2, Vec3};
 
 mod fbm;
 mod march;
+mod packet;
 mod shader;
 mod texture;
 
 pub use fbm::FbmTerrain;
 pub use march::{march_terrain, TerrainMarch};
+pub use packet::{march_bounded_x8, BoundX8, TERRAIN_LANES};
 pub use shader::{terrain_shadow, TerrainShader};
 pub use texture::TextureHeightField;
 

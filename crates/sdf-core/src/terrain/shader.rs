@@ -95,17 +95,27 @@ impl<'a> TerrainShader<'a> {
     /// ended on the water (then `t` is the water's).
     #[must_use]
     pub fn trace(&self, ray: &Ray, settings: &MarchSettings) -> (MarchResult, bool) {
-        let land = &self.scene.sdf;
-        let water_t = if ray.dir.y < 0.0 && ray.origin.y > land.water_level {
-            (ray.origin.y - land.water_level) / -ray.dir.y
-        } else {
-            f32::INFINITY
-        };
+        let water_t = self.water_t(ray);
         let limited = MarchSettings {
             max_distance: settings.max_distance.min(water_t),
             ..*settings
         };
-        let r = march_terrain(&land.terrain, ray, &limited, self.method);
+        let r = march_terrain(&self.scene.sdf.terrain, ray, &limited, self.method);
+        Self::onto_water(r, water_t, settings)
+    }
+
+    /// Where `ray` meets the lake (infinity if it does not come down to it).
+    fn water_t(&self, ray: &Ray) -> f32 {
+        let level = self.scene.sdf.water_level;
+        if ray.dir.y < 0.0 && ray.origin.y > level {
+            (ray.origin.y - level) / -ray.dir.y
+        } else {
+            f32::INFINITY
+        }
+    }
+
+    /// A terrain march that missed before the lake ends on the water.
+    fn onto_water(r: MarchResult, water_t: f32, settings: &MarchSettings) -> (MarchResult, bool) {
         if r.outcome == Outcome::Miss && water_t <= settings.max_distance {
             let water = MarchResult {
                 outcome: Outcome::Hit,
@@ -116,6 +126,53 @@ impl<'a> TerrainShader<'a> {
             return (water, true);
         }
         (r, false)
+    }
+
+    /// [`TerrainShader::trace`] of eight rays (lanes outside `active` return a zero-step
+    /// miss): the packet march of [`march_bounded_x8`] when the terrain is an fbm, the march
+    /// is [`TerrainMarch::Bounded`] and the fast paths are on; else ray by ray. Equal to
+    /// `trace` lane by lane, bit for bit.
+    #[must_use]
+    pub fn trace_x8(
+        &self,
+        rays: &[Ray; TERRAIN_LANES],
+        active: u8,
+        settings: &MarchSettings,
+    ) -> [(MarchResult, bool); TERRAIN_LANES] {
+        let miss = MarchResult {
+            outcome: Outcome::Miss,
+            t: 0.0,
+            steps: 0,
+            evals: 0,
+            distance: f32::MAX,
+        };
+        let mut out = [(miss, false); TERRAIN_LANES];
+        match (&self.scene.sdf.terrain, self.method) {
+            (Terrain::Fbm(fbm), TerrainMarch::Bounded) if !crate::accel::textbook() => {
+                let mut water_t = [f32::INFINITY; TERRAIN_LANES];
+                let mut max_distance = [settings.max_distance; TERRAIN_LANES];
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        water_t[i] = self.water_t(&rays[i]);
+                        max_distance[i] = settings.max_distance.min(water_t[i]);
+                    }
+                }
+                let r = march_bounded_x8(fbm, rays, &max_distance, settings, active);
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        out[i] = Self::onto_water(r[i], water_t[i], settings);
+                    }
+                }
+            }
+            _ => {
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        out[i] = self.trace(&rays[i], settings);
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// Linear colour of the ground at `p` seen from direction `v` (toward the eye).
@@ -185,6 +242,12 @@ impl<'a> TerrainShader<'a> {
     pub fn radiance(&self, ray: &Ray, c: &mut Counters) -> Vec3 {
         let settings = self.scene.march;
         let (r, water) = self.trace(ray, &settings);
+        self.radiance_traced(ray, r, water, c)
+    }
+
+    /// [`TerrainShader::radiance`] after the primary march: `r` and `water` are
+    /// [`TerrainShader::trace`]'s answer for `ray`.
+    fn radiance_traced(&self, ray: &Ray, r: MarchResult, water: bool, c: &mut Counters) -> Vec3 {
         c.primary(&r);
         let hit = r.outcome == Outcome::Hit
             || (r.outcome == Outcome::StepLimit && r.distance.abs() <= 0.01 * r.t.max(1.0));
@@ -276,5 +339,41 @@ impl PixelShader for TerrainShader<'_> {
 
     fn max_steps(&self) -> u32 {
         self.scene.march.max_steps
+    }
+
+    /// The eight primary rays of a span march together ([`TerrainShader::trace_x8`]); the
+    /// shading after it is [`TerrainShader::shade`]'s, pixel by pixel.
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        counters: &mut Counters,
+    ) {
+        let n = out.len().min(TERRAIN_LANES);
+        let mut rays = [Ray {
+            origin: Vec3::ZERO,
+            dir: Vec3::Y,
+        }; TERRAIN_LANES];
+        for (i, ray) in rays.iter_mut().enumerate().take(n) {
+            *ray = self.scene.camera.ray_for_pixel(x0 + i as u32, y, width, height);
+        }
+        let active = ((1_u32 << n) - 1) as u8;
+        let settings = self.scene.march;
+        let traced = self.trace_x8(&rays, active, &settings);
+        for i in 0..n {
+            let before = counters.primary_steps;
+            let (r, water) = traced[i];
+            let linear = self.radiance_traced(&rays[i], r, water, counters);
+            let uv01 = Vec2::new(
+                ((x0 + i as u32) as f32 + 0.5) / width as f32,
+                (y as f32 + 0.5) / height as f32,
+            );
+            out[i] = self.display(linear, uv01);
+            steps[i] = (counters.primary_steps - before) as u32;
+        }
     }
 }

@@ -1,0 +1,313 @@
+//! The fbm terrain for eight rays at once: value noise, the octave-prefix bound and the bounded
+//! march in the lanes of a `wide::f32x8`.
+//!
+//! A fast path, not a new definition: every lane repeats the scalar operations of
+//! [`value_noise_value`](crate::noise::value_noise_value), [`FbmTerrain::distance_bound`] and
+//! the bounded [`march_terrain`](super::march_terrain) in the same order (no fused
+//! multiply-add, the same hash in wrapping 32-bit integers), so each lane's result is the
+//! scalar one bit for bit (`tests/tests/terrain_packets.rs` holds them equal). A lane stops
+//! adding octaves where the scalar bound would stop, and marches where the scalar march would
+//! stop; the packet runs while any lane still works.
+//!
+//! What the packet saves is the dependent chain: one ray's octaves wait on each other, eight
+//! rays' octaves fill the SIMD lanes. The `f32::floor` of the baseline x86-64 target is a
+//! library call; here it is a truncation and a compare (exact for `|x| < 2²²`, which the
+//! caller checks, else the lanes go one by one through the scalar code).
+
+use glam::Vec3;
+use wide::{f32x8, i32x8, CmpGt, CmpLe};
+
+use crate::march::{MarchResult, MarchSettings, Outcome};
+use crate::ray::Ray;
+
+use super::{FbmTerrain, HeightField};
+
+/// Lanes of a terrain packet.
+pub const TERRAIN_LANES: usize = 8;
+
+/// Largest `|q|` (lattice units, any octave) the lane floor handles: below it a float's
+/// truncation is exact and `floor` is the truncation, one less where it rounded up.
+const FLOOR_LIMIT: f32 = 4_194_304.0; // 2^22
+
+/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`.
+#[inline(always)]
+fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
+    let ti = x.fast_trunc_int();
+    let t = ti.round_float();
+    // Where truncation rounded up (negative non-integers), step one down.
+    let up = t.cmp_gt(x);
+    let f = t - (up & f32x8::ONE);
+    (f, f.fast_trunc_int())
+}
+
+/// The hash's finishing rounds (`hash2` after the two multiplied coordinates are xored).
+#[inline(always)]
+fn finish(h: i32x8) -> f32x8 {
+    // Logical shifts of the u32 as arithmetic shifts of the i32, masked.
+    let mut h = h ^ ((h >> 15_i32) & i32x8::splat(0x1_ffff));
+    h = h * i32x8::splat(0x2c1b_3c6d_u32 as i32);
+    h ^= (h >> 12_i32) & i32x8::splat(0xf_ffff);
+    let top: i32x8 = (h >> 8_i32) & i32x8::splat(0xff_ffff);
+    top.round_float() * f32x8::splat(2.0 / 16_777_216.0) - f32x8::ONE
+}
+
+/// [`value_noise_value`](crate::noise::value_noise_value) in eight lanes, bit for bit (for
+/// `|q| < 2²²`).
+#[inline(always)]
+fn value_noise_value_x8(qx: f32x8, qz: f32x8) -> f32x8 {
+    let (fx0, ix) = floor_x8(qx);
+    let (fz0, iz) = floor_x8(qz);
+    let fx = qx - fx0;
+    let fz = qz - fz0;
+    // hash2(ix + i, iz + j): the coordinates' products, (k + 1)·m = k·m + m in wrapping
+    // arithmetic.
+    let m1 = i32x8::splat(0x8da6_b343_u32 as i32);
+    let m2 = i32x8::splat(0xd816_3841_u32 as i32);
+    let x0 = ix * m1;
+    let x1 = x0 + m1;
+    let z0 = iz * m2;
+    let z1 = z0 + m2;
+    let a = finish(x0 ^ z0);
+    let b = finish(x1 ^ z0);
+    let c = finish(x0 ^ z1);
+    let d = finish(x1 ^ z1);
+    let fade = |f: f32x8| {
+        f * f * f * (f * (f * f32x8::splat(6.0) - f32x8::splat(15.0)) + f32x8::splat(10.0))
+    };
+    let ux = fade(fx);
+    let uy = fade(fz);
+    a + (b - a) * ux + (c - a) * uy + (a - b - c + d) * ux * uy
+}
+
+/// What [`FbmTerrain::distance_bound_x8`] found for eight points.
+#[derive(Clone, Copy, Debug)]
+pub struct BoundX8 {
+    /// The octave-prefix bound of each lane ([`FbmTerrain::distance_bound`]).
+    pub bound: [f32; TERRAIN_LANES],
+    /// Lanes that summed every octave: their `height` is the full height.
+    pub full: [bool; TERRAIN_LANES],
+    /// `base + Σ octaves` (the full [`HeightField::height`] where `full`).
+    pub height: [f32; TERRAIN_LANES],
+}
+
+impl FbmTerrain {
+    /// [`FbmTerrain::distance_bound`] of eight points, lane `i` equal to the scalar bound of
+    /// point `i` bit for bit, and the full height where a lane summed every octave. Lanes
+    /// outside `active` (bit `i` for lane `i`) are not evaluated (their entries are 0).
+    #[must_use]
+    pub fn distance_bound_x8(&self, p: &[Vec3; TERRAIN_LANES], active: u8) -> BoundX8 {
+        let mut out = BoundX8 {
+            bound: [0.0; TERRAIN_LANES],
+            full: [false; TERRAIN_LANES],
+            height: [0.0; TERRAIN_LANES],
+        };
+        let fbm = self.fbm();
+        let n = fbm.octaves as usize;
+        // The lattice coordinates of the last octave stay below the lane floor's limit?
+        let top_scale = fbm.frequency * fbm.lacunarity.powi(n as i32 - 1) * 1.01;
+        let mut reach = 0.0_f32;
+        let mut xs = [0.0_f32; TERRAIN_LANES];
+        let mut ys = [0.0_f32; TERRAIN_LANES];
+        let mut zs = [0.0_f32; TERRAIN_LANES];
+        let mut first = None;
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) != 0 {
+                first.get_or_insert(i);
+                let (x, y, z) = (p[i].x, p[i].y, p[i].z);
+                reach = reach.max(x.abs() + z.abs());
+                if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+                    // A NaN or infinite point goes through the scalar code.
+                    reach = f32::INFINITY;
+                }
+                (xs[i], ys[i], zs[i]) = (x, y, z);
+            }
+        }
+        let Some(first) = first else {
+            return out;
+        };
+        if !(reach * top_scale < FLOOR_LIMIT) {
+            for i in 0..TERRAIN_LANES {
+                if active & (1 << i) != 0 {
+                    out.bound[i] = self.distance_bound(p[i]);
+                }
+            }
+            return out;
+        }
+        // Inactive lanes repeat an active one (their results are dropped).
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) == 0 {
+                (xs[i], ys[i], zs[i]) = (xs[first], ys[first], zs[first]);
+            }
+        }
+        let base = self.base();
+        let y = f32x8::from(ys) - f32x8::splat(base);
+        let mut best = y - f32x8::splat(fbm.max_abs());
+        let freq = f32x8::splat(fbm.frequency);
+        let mut qx = f32x8::from(xs) * freq;
+        let mut qz = f32x8::from(zs) * freq;
+        let step = fbm.rotation * fbm.lacunarity;
+        let (m00, m10) = (f32x8::splat(step.x_axis.x), f32x8::splat(step.x_axis.y));
+        let (m01, m11) = (f32x8::splat(step.y_axis.x), f32x8::splat(step.y_axis.y));
+        let mut a = fbm.amplitude;
+        let mut h = f32x8::ZERO;
+        // Lanes whose bound is settled (all ones) and lanes still adding octaves.
+        let mut done = f32x8::ZERO;
+        let (tail, inv_slope) = self.prefix_constants();
+        for k in 0..n {
+            let sum = h + f32x8::splat(a) * value_noise_value_x8(qx, qz);
+            h = done.blend(h, sum);
+            let gap = y - h;
+            let cand = (gap - f32x8::splat(tail[k])) * f32x8::splat(inv_slope[k]);
+            best = done.blend(best, best.max(cand));
+            if k + 1 < n {
+                let stop =
+                    ((gap + f32x8::splat(tail[k])) * f32x8::splat(inv_slope[k + 1])).cmp_le(best);
+                done |= stop;
+                if done.move_mask() == 0xff {
+                    break;
+                }
+            }
+            a *= fbm.gain;
+            let nx = m00 * qx + m01 * qz;
+            let nz = m10 * qx + m11 * qz;
+            qx = nx;
+            qz = nz;
+        }
+        let mask = done.move_mask();
+        let height = f32x8::splat(base) + h;
+        out.bound = best.to_array();
+        out.height = height.to_array();
+        for i in 0..TERRAIN_LANES {
+            out.full[i] = mask & (1 << i) == 0;
+        }
+        out
+    }
+}
+
+/// The bounded [`march_terrain`](super::march_terrain) of eight rays (lane `i` up to
+/// `max_distance[i]`, the other settings shared) over an fbm terrain: lane `i`'s result is
+/// `march_terrain(field, &rays[i], settings with max_distance[i], TerrainMarch::Bounded)`
+/// bit for bit. Lanes outside `active` return a zero-step miss.
+#[must_use]
+pub fn march_bounded_x8(
+    field: &FbmTerrain,
+    rays: &[Ray; TERRAIN_LANES],
+    max_distance: &[f32; TERRAIN_LANES],
+    settings: &MarchSettings,
+    active: u8,
+) -> [MarchResult; TERRAIN_LANES] {
+    let mut out = [MarchResult {
+        outcome: Outcome::Miss,
+        t: 0.0,
+        steps: 0,
+        evals: 0,
+        distance: f32::MAX,
+    }; TERRAIN_LANES];
+    let result = |outcome, t: f32, evals: u32, steps: u32, distance: f32| MarchResult {
+        outcome,
+        t,
+        steps,
+        evals,
+        distance: distance.clamp(-f32::MAX, f32::MAX),
+    };
+    let mut t = [0.0_f32; TERRAIN_LANES];
+    let mut last = [f32::MAX; TERRAIN_LANES];
+    let mut evals = [0_u32; TERRAIN_LANES];
+    let mut running = active;
+    let mut p = [Vec3::ZERO; TERRAIN_LANES];
+    let mut step = 1;
+    while running != 0 && step <= settings.max_steps {
+        for i in 0..TERRAIN_LANES {
+            if running & (1 << i) != 0 {
+                p[i] = rays[i].at(t[i]);
+            }
+        }
+        let b = field.distance_bound_x8(&p, running);
+        for i in 0..TERRAIN_LANES {
+            if running & (1 << i) == 0 {
+                continue;
+            }
+            let d = b.bound[i];
+            evals[i] += 1;
+            let mut stop = |r: MarchResult, running: &mut u8| {
+                out[i] = r;
+                *running &= !(1 << i);
+            };
+            if d.is_nan() {
+                stop(
+                    result(Outcome::Invalid, t[i], evals[i], step, last[i]),
+                    &mut running,
+                );
+                continue;
+            }
+            last[i] = d;
+            let threshold = settings.threshold(t[i]);
+            if d < threshold {
+                let pi = p[i];
+                let height = if b.full[i] {
+                    b.height[i]
+                } else {
+                    field.height(pi.x, pi.z)
+                };
+                let gap = pi.y - height;
+                evals[i] += 1;
+                if gap.is_nan() {
+                    stop(
+                        result(Outcome::Invalid, t[i], evals[i], step, last[i]),
+                        &mut running,
+                    );
+                    continue;
+                }
+                last[i] = gap;
+                if step == 1 && gap <= -threshold {
+                    stop(
+                        result(Outcome::Inside, t[i], evals[i], step, gap),
+                        &mut running,
+                    );
+                    continue;
+                }
+                if gap < threshold {
+                    stop(
+                        result(Outcome::Hit, t[i], evals[i], step, gap),
+                        &mut running,
+                    );
+                    continue;
+                }
+            }
+            let next = t[i] + d.max(0.0) * settings.step_factor;
+            if !(next <= max_distance[i]) {
+                let t = if next.is_finite() {
+                    next
+                } else {
+                    max_distance[i]
+                };
+                stop(
+                    result(Outcome::Miss, t, evals[i], step, last[i]),
+                    &mut running,
+                );
+                continue;
+            }
+            if next == t[i] {
+                stop(
+                    result(Outcome::StepLimit, t[i], evals[i], step, last[i]),
+                    &mut running,
+                );
+                continue;
+            }
+            t[i] = next;
+        }
+        step += 1;
+    }
+    for i in 0..TERRAIN_LANES {
+        if running & (1 << i) != 0 {
+            out[i] = result(
+                Outcome::StepLimit,
+                t[i],
+                evals[i],
+                settings.max_steps,
+                last[i],
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,184 @@
+//! Chapter 7's packet path equals the plain terrain code bit for bit: the fbm bound of eight
+//! points ([`FbmTerrain::distance_bound_x8`]), the bounded march of eight rays
+//! ([`march_bounded_x8`]) and the shaded span ([`TerrainShader`]'s `shade_span` against its
+//! `shade`, pixel by pixel, with the counters).
+
+use glam::Vec3;
+use sdf_core::counters::Counters;
+use sdf_core::march::{MarchSettings, Outcome};
+use sdf_core::ray::Ray;
+use sdf_core::scenes::TerrainScene;
+use sdf_core::shading::PixelShader;
+use sdf_core::terrain::{
+    march_bounded_x8, march_terrain, FbmTerrain, HeightField, Terrain, TerrainMarch,
+    TerrainShader, TERRAIN_LANES,
+};
+
+fn lcg(s: &mut u64) -> f32 {
+    *s = s
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    ((*s >> 40) as f32) / (1u64 << 24) as f32
+}
+
+fn same(a: f32, b: f32) -> bool {
+    a.to_bits() == b.to_bits() || a == b || (a.is_nan() && b.is_nan())
+}
+
+#[test]
+fn bound_of_eight_points_is_the_scalar_bound() {
+    let mut s = 5u64;
+    let mut checked = 0;
+    let mut full = 0;
+    for octaves in [1, 2, 4, 7, 9, 12] {
+        let f = TerrainScene::fbm(octaves);
+        for round in 0..4000 {
+            // Near the ground, high above it, below it, and (a few) far out where the lane
+            // floor hands over to the scalar code.
+            let scale = if round % 97 == 0 { 3e6 } else { 120.0 };
+            let mut p = [Vec3::ZERO; TERRAIN_LANES];
+            for q in &mut p {
+                let x = (lcg(&mut s) - 0.5) * scale;
+                let z = (lcg(&mut s) - 0.5) * scale;
+                let y = f.height(x, z) + (lcg(&mut s) - 0.3) * [0.01, 0.5, 4.0, 20.0][round % 4];
+                *q = Vec3::new(x, y, z);
+            }
+            let active = if round % 5 == 0 {
+                (lcg(&mut s) * 255.0) as u8 | 1
+            } else {
+                0xff
+            };
+            let b = f.distance_bound_x8(&p, active);
+            for i in 0..TERRAIN_LANES {
+                if active & (1 << i) == 0 {
+                    continue;
+                }
+                let want = f.distance_bound(p[i]);
+                assert!(
+                    same(b.bound[i], want),
+                    "{octaves} octaves, {}: lane {} vs scalar {want}",
+                    p[i],
+                    b.bound[i]
+                );
+                if b.full[i] {
+                    full += 1;
+                    let h = f.height(p[i].x, p[i].z);
+                    assert!(same(b.height[i], h), "{}: {} vs {h}", p[i], b.height[i]);
+                }
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("{checked} lanes equal, {full} of them with the full height");
+    assert!(full > 1000);
+}
+
+fn chapter_rays(w: u32, h: u32) -> (sdf_core::scene::Scene<TerrainScene>, Vec<Ray>) {
+    let scene = TerrainScene::scene(2.0, TerrainScene::with_octaves(7));
+    let cam = scene.camera;
+    let rays = (0..h)
+        .flat_map(|y| (0..w).map(move |x| cam.ray_for_pixel(x, y, w, h)))
+        .collect();
+    (scene, rays)
+}
+
+#[test]
+fn march_of_eight_rays_is_the_scalar_march() {
+    let (scene, rays) = chapter_rays(160, 90);
+    let Terrain::Fbm(f) = &scene.sdf.terrain else {
+        panic!("the chapter's default terrain is an fbm");
+    };
+    let f: &FbmTerrain = f;
+    let mut s = 9u64;
+    let mut outcomes = [0usize; 5];
+    for (k, chunk) in rays.chunks(TERRAIN_LANES).enumerate() {
+        let mut r8 = [chunk[0]; TERRAIN_LANES];
+        r8[..chunk.len()].copy_from_slice(chunk);
+        let mut max_distance = [scene.march.max_distance; TERRAIN_LANES];
+        if k % 3 == 0 {
+            for m in &mut max_distance {
+                *m = 2.0 + lcg(&mut s) * 60.0;
+            }
+        }
+        let mut settings = scene.march;
+        if k % 7 == 0 {
+            settings.max_steps = 1 + (lcg(&mut s) * 40.0) as u32;
+        }
+        let active = if k % 4 == 1 { 0b1011_0110 } else { 0xff };
+        let got = march_bounded_x8(f, &r8, &max_distance, &settings, active);
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) == 0 {
+                continue;
+            }
+            let lane = MarchSettings {
+                max_distance: max_distance[i],
+                ..settings
+            };
+            let want = march_terrain(f, &r8[i], &lane, TerrainMarch::Bounded);
+            assert_eq!(got[i], want, "span {k} lane {i}");
+            assert!(same(got[i].t, want.t) && same(got[i].distance, want.distance));
+            outcomes[match want.outcome {
+                Outcome::Hit => 0,
+                Outcome::Miss => 1,
+                Outcome::StepLimit => 2,
+                Outcome::Inside => 3,
+                Outcome::Invalid => 4,
+            }] += 1;
+        }
+    }
+    eprintln!("hit, miss, step limit, inside, invalid: {outcomes:?}");
+    assert!(outcomes[0] > 1000 && outcomes[1] > 1000 && outcomes[2] > 10);
+    // A ray that starts under the ground.
+    let under = Ray::new(Vec3::new(0.0, -30.0, 0.0), Vec3::Z).unwrap();
+    let got = march_bounded_x8(
+        f,
+        &[under; TERRAIN_LANES],
+        &[90.0; TERRAIN_LANES],
+        &scene.march,
+        0xff,
+    );
+    assert_eq!(got[3].outcome, Outcome::Inside);
+    assert_eq!(
+        got[3],
+        march_terrain(f, &under, &scene.march, TerrainMarch::Bounded)
+    );
+}
+
+/// Every pixel of the span path against `shade`, and the counters.
+fn assert_spans_equal(scene: &sdf_core::scene::Scene<TerrainScene>, method: TerrainMarch) {
+    let (w, h) = (213, 120); // not a multiple of eight: the last span is short
+    let shader = TerrainShader::new(scene, method);
+    let mut plain = Counters::default();
+    let mut span = Counters::default();
+    let mut out = [Vec3::ZERO; TERRAIN_LANES];
+    let mut steps = [0u32; TERRAIN_LANES];
+    for y in 0..h {
+        for x0 in (0..w).step_by(TERRAIN_LANES) {
+            let n = (w - x0).min(TERRAIN_LANES as u32) as usize;
+            shader.shade_span(x0, y, w, h, &mut out[..n], &mut steps[..n], &mut span);
+            for i in 0..n {
+                let before = plain.primary_steps;
+                let want = shader.shade(x0 + i as u32, y, w, h, &mut plain);
+                let got = out[i];
+                assert!(
+                    same(got.x, want.x) && same(got.y, want.y) && same(got.z, want.z),
+                    "{method:?} pixel ({}, {y}): {got} vs {want}",
+                    x0 + i as u32
+                );
+                assert_eq!(steps[i] as u64, plain.primary_steps - before);
+            }
+        }
+    }
+    assert_eq!(format!("{span:?}"), format!("{plain:?}"));
+}
+
+#[test]
+fn shaded_spans_are_the_plain_pixels() {
+    for time in [0.0, 2.0, 11.0] {
+        let scene = TerrainScene::scene(time, TerrainScene::with_octaves(7));
+        assert_spans_equal(&scene, TerrainMarch::Bounded);
+    }
+    let scene = TerrainScene::scene(2.0, TerrainScene::with_octaves(3));
+    assert_spans_equal(&scene, TerrainMarch::Bounded);
+    assert_spans_equal(&scene, TerrainMarch::BISECTION);
+}
