@@ -1,6 +1,7 @@
 //! Chapter 7's packet path equals the plain terrain code bit for bit: the fbm bound of eight
 //! points ([`FbmTerrain::distance_bound_x8`]), the bounded march of eight rays
-//! ([`march_bounded_x8`]) and the shaded span ([`TerrainShader`]'s `shade_span` against its
+//! ([`march_bounded_x8`]), heights and sun shadows of eight points
+//! ([`FbmTerrain::height_x8`], [`terrain_shadow_x8`]) and the shaded span ([`TerrainShader`]'s `shade_span` against its
 //! `shade`, pixel by pixel, with the counters).
 
 use glam::Vec3;
@@ -10,8 +11,8 @@ use sdf_core::ray::Ray;
 use sdf_core::scenes::TerrainScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::terrain::{
-    march_bounded_x8, march_terrain, FbmTerrain, HeightField, Terrain, TerrainMarch,
-    TerrainShader, TERRAIN_LANES,
+    march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8, FbmTerrain, HeightField,
+    Terrain, TerrainMarch, TerrainShader, TERRAIN_LANES,
 };
 
 fn lcg(s: &mut u64) -> f32 {
@@ -181,4 +182,53 @@ fn shaded_spans_are_the_plain_pixels() {
     let scene = TerrainScene::scene(2.0, TerrainScene::with_octaves(3));
     assert_spans_equal(&scene, TerrainMarch::Bounded);
     assert_spans_equal(&scene, TerrainMarch::BISECTION);
+}
+
+#[test]
+fn heights_and_shadows_of_eight_points_are_the_scalar_ones() {
+    let f = TerrainScene::fbm(7);
+    let sun = TerrainScene::SUN.normalize();
+    let mut s = 21u64;
+    let mut lit = 0;
+    let mut dark = 0;
+    for round in 0..3000 {
+        let scale = if round % 101 == 0 { 4e6 } else { 80.0 };
+        let mut x = [0.0; TERRAIN_LANES];
+        let mut z = [0.0; TERRAIN_LANES];
+        let mut o = [Vec3::ZERO; TERRAIN_LANES];
+        for i in 0..TERRAIN_LANES {
+            x[i] = (lcg(&mut s) - 0.5) * scale;
+            z[i] = (lcg(&mut s) - 0.5) * scale;
+            o[i] = Vec3::new(x[i], f.height(x[i], z[i]) + 0.002 + lcg(&mut s) * 0.3, z[i]);
+        }
+        let active = if round % 3 == 0 {
+            (lcg(&mut s) * 255.0) as u8
+        } else {
+            0xff
+        };
+        let h = f.height_x8(&x, &z, active);
+        let (k, steps) = if round % 2 == 0 { (24.0, 32) } else { (1e4, 7) };
+        let sh = terrain_shadow_x8(&f, &o, sun, k, steps, active);
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) == 0 {
+                assert_eq!(sh[i], (1.0, 0));
+                continue;
+            }
+            assert!(same(h[i], f.height(x[i], z[i])), "height at {}, {}", x[i], z[i]);
+            let want = terrain_shadow(&f, o[i], sun, k, steps);
+            assert!(
+                same(sh[i].0, want.0) && sh[i].1 == want.1,
+                "shadow from {}: {:?} vs {want:?}",
+                o[i],
+                sh[i]
+            );
+            if want.0 > 0.5 {
+                lit += 1;
+            } else {
+                dark += 1;
+            }
+        }
+    }
+    eprintln!("shadows: {lit} lit, {dark} dark");
+    assert!(lit > 1000 && dark > 1000);
 }

@@ -58,6 +58,32 @@ pub fn hash2(ix: i32, iz: i32) -> f32 {
     (h >> 8) as f32 * (2.0 / 16_777_216.0) - 1.0
 }
 
+/// `x.floor()` (the same value for every `x`, the sign of zero included) without the library
+/// call `f32::floor` is on the baseline x86-64 target (SSE2 has no rounding instruction): below
+/// `2²³` in magnitude a truncation to `i32` is exact, and one less where it rounded a negative
+/// number up. Larger floats are whole already.
+#[inline]
+#[must_use]
+pub fn floor(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        let t = x as i32 as f32;
+        if t == x {
+            x
+        } else if t > x {
+            t - 1.0
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
+#[inline]
+fn floor2(p: Vec2) -> Vec2 {
+    Vec2::new(floor(p.x), floor(p.y))
+}
+
 /// The quintic fade `6f⁵ − 15f⁴ + 10f³` and its derivative `30 f² (1 − f)²`.
 #[inline]
 #[must_use]
@@ -84,7 +110,7 @@ fn blend(a: f32, b: f32, c: f32, d: f32, f: Vec2) -> NoiseSample {
 #[inline]
 #[must_use]
 pub fn value_noise(p: Vec2) -> NoiseSample {
-    let i = p.floor();
+    let i = floor2(p);
     let f = p - i;
     let (ix, iz) = (i.x as i32, i.y as i32);
     blend(
@@ -100,7 +126,7 @@ pub fn value_noise(p: Vec2) -> NoiseSample {
 #[inline]
 #[must_use]
 pub fn value_noise_value(p: Vec2) -> f32 {
-    let i = p.floor();
+    let i = floor2(p);
     let f = p - i;
     let (ix, iz) = (i.x as i32, i.y as i32);
     let a = hash2(ix, iz);
@@ -117,7 +143,7 @@ pub fn value_noise_value(p: Vec2) -> f32 {
 #[must_use]
 pub fn value_noise_periodic(p: Vec2, period: i32) -> NoiseSample {
     let period = period.max(1);
-    let i = p.floor();
+    let i = floor2(p);
     let f = p - i;
     let w = |k: i32| k.rem_euclid(period);
     let (ix, iz) = (i.x as i32, i.y as i32);
@@ -280,6 +306,23 @@ mod tests {
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
         ((*state >> 40) as f32) / (1u64 << 24) as f32
+    }
+
+    #[test]
+    fn floor_is_f32_floor() {
+        let mut s = 17u64;
+        let special = [
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 8_388_607.5, -8_388_607.5, 8_388_608.0,
+            -8_388_609.0, 3e9, -3e9, f32::MAX, f32::MIN, f32::INFINITY, f32::NEG_INFINITY,
+            f32::MIN_POSITIVE, -f32::MIN_POSITIVE, 1e-40, -1e-40,
+        ];
+        for x in special
+            .into_iter()
+            .chain((0..200_000).map(|i| (lcg(&mut s) - 0.5) * [4.0, 300.0, 1e5, 3e7][i % 4]))
+        {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        assert!(floor(f32::NAN).is_nan());
     }
 
     #[test]

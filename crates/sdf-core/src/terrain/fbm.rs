@@ -16,6 +16,11 @@ pub struct FbmTerrain {
     tail: [f32; MAX_OCTAVES as usize],
     /// `1 / sqrt(1 + L_k²)`, `L_k` the Lipschitz bound of the first `k + 1` octaves.
     inv_slope: [f32; MAX_OCTAVES as usize],
+    /// [`Fbm::max_abs`], kept (it is a sum of powers).
+    max_abs: f32,
+    /// A little more than the last octave's frequency: `|q| <= reach · |(x, z)|` in lattice
+    /// units for every octave (the packet path's floor limit).
+    reach: f32,
 }
 
 impl FbmTerrain {
@@ -43,6 +48,8 @@ impl FbmTerrain {
             base,
             tail,
             inv_slope,
+            max_abs: fbm.max_abs(),
+            reach: fbm.frequency * fbm.lacunarity.max(1.0).powi(fbm.octaves as i32 - 1) * 1.01,
         }
     }
 
@@ -65,6 +72,18 @@ impl FbmTerrain {
     ) -> (&[f32; MAX_OCTAVES as usize], &[f32; MAX_OCTAVES as usize]) {
         (&self.tail, &self.inv_slope)
     }
+
+    /// Bound on the lattice coordinates' growth: `|q_k| <= reach · (|x| + |z|)`.
+    #[must_use]
+    pub(crate) fn reach(&self) -> f32 {
+        self.reach
+    }
+
+    /// `max |fbm|` ([`Fbm::max_abs`]).
+    #[must_use]
+    pub(crate) fn max_abs(&self) -> f32 {
+        self.max_abs
+    }
 }
 
 impl HeightField for FbmTerrain {
@@ -84,11 +103,11 @@ impl HeightField for FbmTerrain {
     }
 
     fn max_height(&self) -> f32 {
-        self.base + self.fbm.max_abs()
+        self.base + self.max_abs
     }
 
     fn min_height(&self) -> f32 {
-        self.base - self.fbm.max_abs()
+        self.base - self.max_abs
     }
 
     /// The octave-prefix bound: after `k` octaves the surface lies in `H_k ± T_k`, so
@@ -100,7 +119,7 @@ impl HeightField for FbmTerrain {
     #[inline]
     fn distance_bound(&self, p: Vec3) -> f32 {
         let y = p.y - self.base;
-        let mut best = y - self.fbm.max_abs();
+        let mut best = y - self.max_abs;
         let mut q = Vec2::new(p.x, p.z) * self.fbm.frequency;
         let step = self.fbm.rotation * self.fbm.lacunarity;
         let mut a = self.fbm.amplitude;

@@ -104,7 +104,7 @@ impl FbmTerrain {
         let fbm = self.fbm();
         let n = fbm.octaves as usize;
         // The lattice coordinates of the last octave stay below the lane floor's limit?
-        let top_scale = fbm.frequency * fbm.lacunarity.powi(n as i32 - 1) * 1.01;
+        let top_scale = self.reach();
         let mut reach = 0.0_f32;
         let mut xs = [0.0_f32; TERRAIN_LANES];
         let mut ys = [0.0_f32; TERRAIN_LANES];
@@ -141,7 +141,7 @@ impl FbmTerrain {
         }
         let base = self.base();
         let y = f32x8::from(ys) - f32x8::splat(base);
-        let mut best = y - f32x8::splat(fbm.max_abs());
+        let mut best = y - f32x8::splat(self.max_abs());
         let freq = f32x8::splat(fbm.frequency);
         let mut qx = f32x8::from(xs) * freq;
         let mut qz = f32x8::from(zs) * freq;
@@ -182,6 +182,143 @@ impl FbmTerrain {
         }
         out
     }
+}
+
+impl FbmTerrain {
+    /// [`HeightField::height`] at eight points `(x[i], z[i])`, bit for bit; lanes outside
+    /// `active` give 0.
+    #[must_use]
+    pub fn height_x8(
+        &self,
+        x: &[f32; TERRAIN_LANES],
+        z: &[f32; TERRAIN_LANES],
+        active: u8,
+    ) -> [f32; TERRAIN_LANES] {
+        let mut out = [0.0; TERRAIN_LANES];
+        let mut first = None;
+        let mut reach = 0.0_f32;
+        let (mut xs, mut zs) = (*x, *z);
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) != 0 {
+                first.get_or_insert(i);
+                reach = reach.max(x[i].abs() + z[i].abs());
+                if !(x[i].is_finite() && z[i].is_finite()) {
+                    reach = f32::INFINITY;
+                }
+            }
+        }
+        let Some(first) = first else {
+            return out;
+        };
+        if !(reach * self.reach() < FLOOR_LIMIT) {
+            for i in 0..TERRAIN_LANES {
+                if active & (1 << i) != 0 {
+                    out[i] = self.height(x[i], z[i]);
+                }
+            }
+            return out;
+        }
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) == 0 {
+                (xs[i], zs[i]) = (x[first], z[first]);
+            }
+        }
+        let fbm = self.fbm();
+        let freq = f32x8::splat(fbm.frequency);
+        let mut qx = f32x8::from(xs) * freq;
+        let mut qz = f32x8::from(zs) * freq;
+        let step = fbm.rotation * fbm.lacunarity;
+        let (m00, m10) = (f32x8::splat(step.x_axis.x), f32x8::splat(step.x_axis.y));
+        let (m01, m11) = (f32x8::splat(step.y_axis.x), f32x8::splat(step.y_axis.y));
+        let mut a = fbm.amplitude;
+        let mut h = f32x8::ZERO;
+        for _ in 0..fbm.octaves {
+            h += f32x8::splat(a) * value_noise_value_x8(qx, qz);
+            a *= fbm.gain;
+            let nx = m00 * qx + m01 * qz;
+            let nz = m10 * qx + m11 * qz;
+            qx = nx;
+            qz = nz;
+        }
+        let height = (f32x8::splat(self.base()) + h).to_array();
+        for i in 0..TERRAIN_LANES {
+            if active & (1 << i) != 0 {
+                out[i] = height[i];
+            }
+        }
+        out
+    }
+}
+
+/// [`terrain_shadow`](super::terrain_shadow) from eight origins toward one light: lane `i` is
+/// `terrain_shadow(field, origins[i], to_light, k, max_steps)` bit for bit; lanes outside
+/// `active` give `(1, 0)`.
+#[must_use]
+pub fn terrain_shadow_x8(
+    field: &FbmTerrain,
+    origins: &[Vec3; TERRAIN_LANES],
+    to_light: Vec3,
+    k: f32,
+    max_steps: u32,
+    active: u8,
+) -> [(f32, u32); TERRAIN_LANES] {
+    let top = field.max_height();
+    let mut out = [(1.0, 0); TERRAIN_LANES];
+    let mut res = [1.0_f32; TERRAIN_LANES];
+    let mut t = [0.02_f32; TERRAIN_LANES];
+    let mut evals = [0_u32; TERRAIN_LANES];
+    let mut running = active;
+    let mut dark = 0_u8;
+    let mut px = [0.0_f32; TERRAIN_LANES];
+    let mut pz = [0.0_f32; TERRAIN_LANES];
+    let mut py = [0.0_f32; TERRAIN_LANES];
+    for _ in 0..max_steps {
+        // Lanes above the highest ground are lit (up to their penumbra).
+        for i in 0..TERRAIN_LANES {
+            if running & (1 << i) != 0 {
+                let p = origins[i] + to_light * t[i];
+                if p.y > top {
+                    running &= !(1 << i);
+                    continue;
+                }
+                (px[i], py[i], pz[i]) = (p.x, p.y, p.z);
+            }
+        }
+        if running == 0 {
+            break;
+        }
+        let h = field.height_x8(&px, &pz, running);
+        for i in 0..TERRAIN_LANES {
+            if running & (1 << i) == 0 {
+                continue;
+            }
+            evals[i] += 1;
+            let gap = py[i] - h[i];
+            if gap < 0.0 {
+                dark |= 1 << i;
+                running &= !(1 << i);
+                continue;
+            }
+            res[i] = res[i].min(k * gap / t[i]);
+            if res[i] < 1e-3 {
+                dark |= 1 << i;
+                running &= !(1 << i);
+                continue;
+            }
+            t[i] += (0.5 * gap).max(0.02 + 0.005 * t[i]);
+        }
+    }
+    // Lanes that left the loop lit: above the top, or out of steps.
+    for i in 0..TERRAIN_LANES {
+        if active & (1 << i) != 0 {
+            out[i] = if dark & (1 << i) != 0 {
+                (0.0, evals[i])
+            } else {
+                (super::smoothstep(0.0, 1.0, res[i]), evals[i])
+            };
+        }
+    }
+    out
 }
 
 /// The bounded [`march_terrain`](super::march_terrain) of eight rays (lane `i` up to

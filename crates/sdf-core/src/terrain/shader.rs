@@ -50,6 +50,14 @@ pub fn terrain_shadow<H: HeightField + ?Sized>(
     (smoothstep(0.0, 1.0, res), evals)
 }
 
+/// A ground point's normal, sun term and shadow ray start (`None`: no shadow ray).
+#[derive(Clone, Copy, Debug)]
+struct GroundPoint {
+    n: Vec3,
+    ndl: f32,
+    shadow_origin: Option<Vec3>,
+}
+
 /// The chapter's renderer of a [`Scene<TerrainScene>`]: the height-field march, analytic
 /// normals, blended ground colours, terrain shadows, a reflecting lake, sky and fog.
 #[derive(Clone, Debug)]
@@ -175,40 +183,89 @@ impl<'a> TerrainShader<'a> {
         out
     }
 
+    /// The sun's [`terrain_shadow`] from eight origins (lanes outside `active` give
+    /// `(1, 0)`): in packet lanes over an fbm with the fast paths on, else ray by ray. Equal
+    /// lane by lane, bit for bit.
+    fn shadows_x8(&self, origins: &[Vec3; TERRAIN_LANES], active: u8) -> [(f32, u32); TERRAIN_LANES] {
+        let (sun, _, mode) = self.sun();
+        let k = Self::shadow_k(mode);
+        let steps = self.scene.effects.shadow_steps;
+        let terrain = &self.scene.sdf.terrain;
+        match terrain {
+            Terrain::Fbm(fbm) if !crate::accel::textbook() => {
+                terrain_shadow_x8(fbm, origins, sun, k, steps, active)
+            }
+            _ => {
+                let mut out = [(1.0, 0); TERRAIN_LANES];
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        out[i] = terrain_shadow(terrain, origins[i], sun, k, steps);
+                    }
+                }
+                out
+            }
+        }
+    }
+
     /// Linear colour of the ground at `p` seen from direction `v` (toward the eye).
     fn ground(&self, p: Vec3, v: Vec3, shadows: bool, c: &mut Counters) -> Vec3 {
-        let land = &self.scene.sdf;
-        let g = land.terrain.shading_gradient(p.x, p.z);
+        let g = self.ground_point(p, shadows);
+        let mut vis = 1.0;
+        if let Some(origin) = g.shadow_origin {
+            let (sun, _, mode) = self.sun();
+            let (s, evals) = terrain_shadow(
+                &self.scene.sdf.terrain,
+                origin,
+                sun,
+                Self::shadow_k(mode),
+                self.scene.effects.shadow_steps,
+            );
+            Self::count_shadow(evals, c);
+            vis = s;
+        }
+        self.ground_lit(p, v, &g, vis)
+    }
+
+    /// The penumbra factor of the sun's shadow mode.
+    fn shadow_k(mode: Shadows) -> f32 {
+        match mode {
+            Shadows::Soft { k } | Shadows::Improved { k } => k,
+            _ => 1e4,
+        }
+    }
+
+    fn count_shadow(evals: u32, c: &mut Counters) {
+        c.shadow_rays += 1;
+        c.sdf_evals += u64::from(evals);
+        c.shadow_evals += u64::from(evals);
+    }
+
+    /// The ground's normal at `p`, and where its shadow ray starts if it needs one.
+    fn ground_point(&self, p: Vec3, shadows: bool) -> GroundPoint {
+        let g = self.scene.sdf.terrain.shading_gradient(p.x, p.z);
         let n = height_normal(g);
+        let (sun, _, mode) = self.sun();
+        let ndl = n.dot(sun).max(0.0);
+        let shadow_origin = (ndl > 0.0 && shadows && mode.casts())
+            .then(|| p + n * (2.0 * self.scene.march.threshold(0.0)));
+        GroundPoint {
+            n,
+            ndl,
+            shadow_origin,
+        }
+    }
+
+    /// The ground's colour at `p` (normal and sun term in `g`) with the sun's visibility `vis`.
+    fn ground_lit(&self, p: Vec3, v: Vec3, g: &GroundPoint, vis: f32) -> Vec3 {
+        let land = &self.scene.sdf;
+        let (n, ndl) = (g.n, g.ndl);
         let w = land.ground_weights(Vec2::new(p.x, p.z), p.y, n);
-        let m = &self.scene.materials;
         let albedo_of = |id: MaterialId| self.scene.material(id).albedo;
-        let _ = m;
         let albedo = albedo_of(TerrainScene::ROCK) * w[0]
             + albedo_of(TerrainScene::GRASS) * w[1]
             + albedo_of(TerrainScene::SNOW) * w[2]
             + albedo_of(TerrainScene::SAND) * w[3];
-        let (sun, sun_colour, mode) = self.sun();
-        let ndl = n.dot(sun).max(0.0);
-        let mut vis = 1.0;
-        if ndl > 0.0 && shadows && mode.casts() {
-            let k = match mode {
-                Shadows::Soft { k } | Shadows::Improved { k } => k,
-                _ => 1e4,
-            };
-            let origin = p + n * (2.0 * self.scene.march.threshold(0.0));
-            let (s, evals) = terrain_shadow(
-                &land.terrain,
-                origin,
-                sun,
-                k,
-                self.scene.effects.shadow_steps,
-            );
-            c.shadow_rays += 1;
-            c.sdf_evals += u64::from(evals);
-            c.shadow_evals += u64::from(evals);
-            vis = s;
-        }
+        let (sun, sun_colour, _) = self.sun();
         let e = &self.scene.effects;
         let sky_light = e.ambient * (0.6 + 0.4 * n.y);
         let bounce = Vec3::new(0.05, 0.04, 0.03) * (1.0 - n.y).max(0.0);
@@ -364,16 +421,64 @@ impl PixelShader for TerrainShader<'_> {
         let active = ((1_u32 << n) - 1) as u8;
         let settings = self.scene.march;
         let traced = self.trace_x8(&rays, active, &settings);
+        // radiance_traced in three passes, so the shadow rays of the span march together.
+        let mut linear = [Vec3::ZERO; TERRAIN_LANES];
+        let mut ground: [Option<(Vec3, GroundPoint)>; TERRAIN_LANES] = [None; TERRAIN_LANES];
+        let mut fogged = [false; TERRAIN_LANES];
         for i in 0..n {
-            let before = counters.primary_steps;
             let (r, water) = traced[i];
-            let linear = self.radiance_traced(&rays[i], r, water, counters);
+            counters.primary(&r);
+            steps[i] = r.steps;
+            let hit = r.outcome == Outcome::Hit
+                || (r.outcome == Outcome::StepLimit && r.distance.abs() <= 0.01 * r.t.max(1.0));
+            if !hit {
+                linear[i] = self.sky(rays[i].dir);
+                continue;
+            }
+            if r.outcome == Outcome::StepLimit {
+                counters.near_hits += 1;
+            }
+            let p = rays[i].at(r.t);
+            if water {
+                linear[i] = self.water(p, &rays[i], counters);
+            } else {
+                counters.sdf_evals += 1;
+                ground[i] = Some((p, self.ground_point(p, true)));
+            }
+            fogged[i] = true;
+        }
+        let mut origins = [Vec3::ZERO; TERRAIN_LANES];
+        let mut casting = 0_u8;
+        for i in 0..n {
+            if let Some((_, GroundPoint {
+                shadow_origin: Some(o),
+                ..
+            })) = ground[i]
+            {
+                origins[i] = o;
+                casting |= 1 << i;
+            }
+        }
+        let shadows = self.shadows_x8(&origins, casting);
+        for i in 0..n {
+            if let Some((p, g)) = ground[i] {
+                let mut vis = 1.0;
+                if casting & (1 << i) != 0 {
+                    let (s, evals) = shadows[i];
+                    Self::count_shadow(evals, counters);
+                    vis = s;
+                }
+                linear[i] = self.ground_lit(p, -rays[i].dir, &g, vis);
+            }
+            if fogged[i] {
+                let (through, fog) = self.fog(&rays[i], traced[i].0.t);
+                linear[i] = linear[i] * through + fog * (1.0 - through);
+            }
             let uv01 = Vec2::new(
                 ((x0 + i as u32) as f32 + 0.5) / width as f32,
                 (y as f32 + 0.5) / height as f32,
             );
-            out[i] = self.display(linear, uv01);
-            steps[i] = (counters.primary_steps - before) as u32;
+            out[i] = self.display(linear[i], uv01);
         }
     }
 }
