@@ -1,6 +1,6 @@
 //! Chapter 7's packet path equals the plain terrain code bit for bit: the fbm bound of eight
 //! points ([`FbmTerrain::distance_bound_x8`]), the bounded march of eight rays
-//! ([`march_bounded_x8`]), heights and sun shadows of eight points
+//! ([`march_bounded_x8`]) and the bisection march ([`march_bisection_x8`]), heights and sun shadows of eight points
 //! ([`FbmTerrain::height_x8`], [`terrain_shadow_x8`]) and the shaded span ([`TerrainShader`]'s `shade_span` against its
 //! `shade`, pixel by pixel, with the counters).
 
@@ -11,7 +11,7 @@ use sdf_core::ray::Ray;
 use sdf_core::scenes::TerrainScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::terrain::{
-    march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8, FbmTerrain, HeightField,
+    march_bisection_x8, march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8, FbmTerrain, HeightField,
     Terrain, TerrainMarch, TerrainShader, TERRAIN_LANES,
 };
 
@@ -182,6 +182,11 @@ fn shaded_spans_are_the_plain_pixels() {
     let scene = TerrainScene::scene(2.0, TerrainScene::with_octaves(3));
     assert_spans_equal(&scene, TerrainMarch::Bounded);
     assert_spans_equal(&scene, TerrainMarch::BISECTION);
+    assert_spans_equal(&scene, TerrainMarch::TALK);
+    // The lake fills much of the view looking down.
+    let mut scene = TerrainScene::scene(2.0, TerrainScene::with_octaves(7));
+    scene.camera = scene.sdf.flight_camera(2.0, 0.6, -0.5);
+    assert_spans_equal(&scene, TerrainMarch::Bounded);
 }
 
 #[test]
@@ -231,4 +236,61 @@ fn heights_and_shadows_of_eight_points_are_the_scalar_ones() {
     }
     eprintln!("shadows: {lit} lit, {dark} dark");
     assert!(lit > 1000 && dark > 1000);
+}
+
+#[test]
+fn bisection_march_of_eight_rays_is_the_scalar_march() {
+    let (scene, rays) = chapter_rays(160, 90);
+    let Terrain::Fbm(f) = &scene.sdf.terrain else {
+        panic!("the chapter's default terrain is an fbm");
+    };
+    let mut s = 13u64;
+    let mut outcomes = [0usize; 5];
+    for (factor, min_step) in [(0.5, 2e-3), (0.9, 1e-2)] {
+        for (k, chunk) in rays.chunks(TERRAIN_LANES).enumerate() {
+            let mut r8 = [chunk[0]; TERRAIN_LANES];
+            r8[..chunk.len()].copy_from_slice(chunk);
+            // Reflection-like rays too: from the lake upward.
+            if k % 5 == 2 {
+                for r in &mut r8 {
+                    let d = Vec3::new(r.dir.x, (lcg(&mut s) * 0.3).max(1e-3), r.dir.z);
+                    *r = Ray::new(Vec3::new(r.origin.x, 1e-3, r.origin.z + 10.0), d).unwrap();
+                }
+            }
+            let mut max_distance = [scene.march.max_distance; TERRAIN_LANES];
+            if k % 3 == 0 {
+                for m in &mut max_distance {
+                    *m = 2.0 + lcg(&mut s) * 60.0;
+                }
+            }
+            let mut settings = scene.march;
+            if k % 7 == 0 {
+                settings.max_steps = 1 + (lcg(&mut s) * 60.0) as u32;
+            }
+            let active = if k % 4 == 1 { 0b0110_1101 } else { 0xff };
+            let method = TerrainMarch::Bisection { factor, min_step };
+            let got = march_bisection_x8(f, &r8, &max_distance, &settings, factor, min_step, active);
+            for i in 0..TERRAIN_LANES {
+                if active & (1 << i) == 0 {
+                    continue;
+                }
+                let lane = MarchSettings {
+                    max_distance: max_distance[i],
+                    ..settings
+                };
+                let want = march_terrain(f, &r8[i], &lane, method);
+                assert_eq!(got[i], want, "span {k} lane {i}");
+                assert!(same(got[i].t, want.t) && same(got[i].distance, want.distance));
+                outcomes[match want.outcome {
+                    Outcome::Hit => 0,
+                    Outcome::Miss => 1,
+                    Outcome::StepLimit => 2,
+                    Outcome::Inside => 3,
+                    Outcome::Invalid => 4,
+                }] += 1;
+            }
+        }
+    }
+    eprintln!("bisection: hit, miss, step limit, inside, invalid: {outcomes:?}");
+    assert!(outcomes[0] > 1000 && outcomes[1] > 1000 && outcomes[2] > 10);
 }

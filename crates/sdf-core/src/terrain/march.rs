@@ -63,7 +63,7 @@ impl TerrainMarch {
 }
 
 /// Bisection iterations after a bracketed crossing: `2⁻³⁰` of the step, below f32 resolution.
-const BISECTION_ITERATIONS: u32 = 30;
+pub(super) const BISECTION_ITERATIONS: u32 = 30;
 
 /// March `ray` against the height field, up to `settings.max_distance` and at most
 /// `settings.max_steps` height evaluations (bisection's evaluations included). A hit is

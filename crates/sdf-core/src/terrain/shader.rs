@@ -137,8 +137,9 @@ impl<'a> TerrainShader<'a> {
     }
 
     /// [`TerrainShader::trace`] of eight rays (lanes outside `active` return a zero-step
-    /// miss): the packet march of [`march_bounded_x8`] when the terrain is an fbm, the march
-    /// is [`TerrainMarch::Bounded`] and the fast paths are on; else ray by ray. Equal to
+    /// miss): the packet marches [`march_bounded_x8`] and [`march_bisection_x8`] when the
+    /// terrain is an fbm and the fast paths are on; else (a height map, the talk's march)
+    /// ray by ray. Equal to
     /// `trace` lane by lane, bit for bit.
     #[must_use]
     pub fn trace_x8(
@@ -156,7 +157,9 @@ impl<'a> TerrainShader<'a> {
         };
         let mut out = [(miss, false); TERRAIN_LANES];
         match (&self.scene.sdf.terrain, self.method) {
-            (Terrain::Fbm(fbm), TerrainMarch::Bounded) if !crate::accel::textbook() => {
+            (Terrain::Fbm(fbm), TerrainMarch::Bounded | TerrainMarch::Bisection { .. })
+                if !crate::accel::textbook() =>
+            {
                 let mut water_t = [f32::INFINITY; TERRAIN_LANES];
                 let mut max_distance = [settings.max_distance; TERRAIN_LANES];
                 for i in 0..TERRAIN_LANES {
@@ -165,7 +168,18 @@ impl<'a> TerrainShader<'a> {
                         max_distance[i] = settings.max_distance.min(water_t[i]);
                     }
                 }
-                let r = march_bounded_x8(fbm, rays, &max_distance, settings, active);
+                let r = match self.method {
+                    TerrainMarch::Bisection { factor, min_step } => march_bisection_x8(
+                        fbm,
+                        rays,
+                        &max_distance,
+                        settings,
+                        factor,
+                        min_step,
+                        active,
+                    ),
+                    _ => march_bounded_x8(fbm, rays, &max_distance, settings, active),
+                };
                 for i in 0..TERRAIN_LANES {
                     if active & (1 << i) != 0 {
                         out[i] = Self::onto_water(r[i], water_t[i], settings);
@@ -200,6 +214,37 @@ impl<'a> TerrainShader<'a> {
                 for i in 0..TERRAIN_LANES {
                     if active & (1 << i) != 0 {
                         out[i] = terrain_shadow(terrain, origins[i], sun, k, steps);
+                    }
+                }
+                out
+            }
+        }
+    }
+
+    /// The lake's reflection marches of eight rays (lanes outside `active` give a zero-step
+    /// miss): [`march_bisection_x8`] over an fbm with the fast paths on, else ray by ray.
+    /// Equal to [`TerrainShader::water`]'s march lane by lane, bit for bit.
+    fn reflections_x8(&self, rays: &[Ray; TERRAIN_LANES], active: u8) -> [MarchResult; TERRAIN_LANES] {
+        let settings = self.reflection_settings();
+        let terrain = &self.scene.sdf.terrain;
+        match (terrain, TerrainMarch::BISECTION) {
+            (Terrain::Fbm(fbm), TerrainMarch::Bisection { factor, min_step })
+                if !crate::accel::textbook() =>
+            {
+                let max_distance = [settings.max_distance; TERRAIN_LANES];
+                march_bisection_x8(fbm, rays, &max_distance, &settings, factor, min_step, active)
+            }
+            _ => {
+                let mut out = [MarchResult {
+                    outcome: Outcome::Miss,
+                    t: 0.0,
+                    steps: 0,
+                    evals: 0,
+                    distance: f32::MAX,
+                }; TERRAIN_LANES];
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        out[i] = march_terrain(terrain, &rays[i], &settings, TerrainMarch::BISECTION);
                     }
                 }
                 out
@@ -330,10 +375,20 @@ impl<'a> TerrainShader<'a> {
     /// The lake at `p`: deep colour, Fresnel-weighted reflection of the terrain and sky, a
     /// sun glint.
     fn water(&self, p: Vec3, ray: &Ray, c: &mut Counters) -> Vec3 {
+        let (rray, n) = self.water_ray(p, ray);
+        let r = march_terrain(
+            &self.scene.sdf.terrain,
+            &rray,
+            &self.reflection_settings(),
+            TerrainMarch::BISECTION,
+        );
+        self.water_lit(ray, &rray, n, r, c)
+    }
+
+    /// The lake's rippled normal at `p` and the reflection ray of `ray` there.
+    fn water_ray(&self, p: Vec3, ray: &Ray) -> (Ray, Vec3) {
         let ripple = value_noise(Vec2::new(p.x, p.z) * 3.0).gradient * 0.015;
         let n = Vec3::new(-ripple.x, 1.0, -ripple.y).normalize();
-        let v = -ray.dir;
-        let m = self.scene.material(TerrainScene::WATER);
         let refl_dir = (ray.dir - 2.0 * ray.dir.dot(n) * n).normalize_or(Vec3::Y);
         let refl_dir = Vec3::new(refl_dir.x, refl_dir.y.abs().max(1e-3), refl_dir.z);
         let origin = p + Vec3::Y * 1e-3;
@@ -341,18 +396,24 @@ impl<'a> TerrainShader<'a> {
             origin,
             dir: refl_dir,
         };
-        // Reflections are rippled and dim: the faster bisection march, a coarser epsilon.
-        let settings = MarchSettings {
+        (rray, n)
+    }
+
+    /// Reflections are rippled and dim: the faster bisection march, a coarser epsilon.
+    fn reflection_settings(&self) -> MarchSettings {
+        MarchSettings {
             max_steps: 96,
             relative_epsilon: 4.0 * self.scene.march.relative_epsilon,
             ..self.scene.march
-        };
-        let r = march_terrain(
-            &self.scene.sdf.terrain,
-            &rray,
-            &settings,
-            TerrainMarch::BISECTION,
-        );
+        }
+    }
+
+    /// The lake's colour for `ray`, given its reflection ray `rray`, normal `n` and the
+    /// reflection's march `r`.
+    fn water_lit(&self, ray: &Ray, rray: &Ray, n: Vec3, r: MarchResult, c: &mut Counters) -> Vec3 {
+        let v = -ray.dir;
+        let refl_dir = rray.dir;
+        let m = self.scene.material(TerrainScene::WATER);
         c.reflection_rays += 1;
         c.sdf_evals += u64::from(r.evals);
         c.reflection_evals += u64::from(r.evals);
@@ -425,6 +486,9 @@ impl PixelShader for TerrainShader<'_> {
         let mut linear = [Vec3::ZERO; TERRAIN_LANES];
         let mut ground: [Option<(Vec3, GroundPoint)>; TERRAIN_LANES] = [None; TERRAIN_LANES];
         let mut fogged = [false; TERRAIN_LANES];
+        let mut lake: [Option<Vec3>; TERRAIN_LANES] = [None; TERRAIN_LANES];
+        let mut reflections = rays;
+        let mut reflecting = 0_u8;
         for i in 0..n {
             let (r, water) = traced[i];
             counters.primary(&r);
@@ -440,7 +504,10 @@ impl PixelShader for TerrainShader<'_> {
             }
             let p = rays[i].at(r.t);
             if water {
-                linear[i] = self.water(p, &rays[i], counters);
+                let (rray, n) = self.water_ray(p, &rays[i]);
+                lake[i] = Some(n);
+                reflections[i] = rray;
+                reflecting |= 1 << i;
             } else {
                 counters.sdf_evals += 1;
                 ground[i] = Some((p, self.ground_point(p, true)));
@@ -460,7 +527,12 @@ impl PixelShader for TerrainShader<'_> {
             }
         }
         let shadows = self.shadows_x8(&origins, casting);
+        let reflected = self.reflections_x8(&reflections, reflecting);
         for i in 0..n {
+            if let Some(normal) = lake[i] {
+                linear[i] =
+                    self.water_lit(&rays[i], &reflections[i], normal, reflected[i], counters);
+            }
             if let Some((p, g)) = ground[i] {
                 let mut vis = 1.0;
                 if casting & (1 << i) != 0 {
