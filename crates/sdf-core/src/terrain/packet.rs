@@ -150,15 +150,16 @@ impl FbmTerrain {
         let (m01, m11) = (f32x8::splat(step.y_axis.x), f32x8::splat(step.y_axis.y));
         let mut a = fbm.amplitude;
         let mut h = f32x8::ZERO;
-        // Lanes whose bound is settled (all ones) and lanes still adding octaves.
+        // Lanes whose bound is settled (all ones).
         let mut done = f32x8::ZERO;
         let (tail, inv_slope) = self.prefix_constants();
         for k in 0..n {
-            let sum = h + f32x8::splat(a) * value_noise_value_x8(qx, qz);
-            h = done.blend(h, sum);
+            // A settled lane's `h` is no longer needed (it is not `full`).
+            h += f32x8::splat(a) * value_noise_value_x8(qx, qz);
             let gap = y - h;
             let cand = (gap - f32x8::splat(tail[k])) * f32x8::splat(inv_slope[k]);
-            best = done.blend(best, best.max(cand));
+            // Finite lanes (checked above): `fast_max` is the scalar `max`.
+            best = done.blend(best, best.fast_max(cand));
             if k + 1 < n {
                 let stop =
                     ((gap + f32x8::splat(tail[k])) * f32x8::splat(inv_slope[k + 1])).cmp_le(best);
