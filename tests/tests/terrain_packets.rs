@@ -1,8 +1,17 @@
 //! Chapter 7's packet path equals the plain terrain code bit for bit: the fbm bound of eight
 //! points ([`FbmTerrain::distance_bound_x8`]), the bounded march of eight rays
 //! ([`march_bounded_x8`]) and the bisection march ([`march_bisection_x8`]), heights and sun shadows of eight points
-//! ([`FbmTerrain::height_x8`], [`terrain_shadow_x8`]) and the shaded span ([`TerrainShader`]'s `shade_span` against its
+//! ([`FbmTerrain::height_x8`], [`terrain_shadow_x8`]) and the shaded span (with
+//! `relaxation` 1) ([`TerrainShader`]'s `shade_span` against its
 //! `shade`, pixel by pixel, with the counters).
+//!
+//! The over-relaxed march ([`march_bounded_relaxed_x8`], the chapter's default on the packet
+//! path) takes other steps, so it is held to a tolerance instead: its frames against the plain
+//! frames within `Tolerance::STRICT_RENDER` (the golden tests' tolerance) on every pixel where
+//! the plain march answered (not a step limit: there the relaxed march, with steps to spare,
+//! often finds the ground the plain one gave up on), hit masks agreeing on at least 99.5 % of
+//! all pixels with at most one in twenty of the differing ones where the plain march did not
+//! give up, and every relaxed hit within the threshold of the surface.
 
 use glam::Vec3;
 use sdf_core::counters::Counters;
@@ -11,7 +20,7 @@ use sdf_core::ray::Ray;
 use sdf_core::scenes::TerrainScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::terrain::{
-    march_bisection_x8, march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8, FbmTerrain, HeightField,
+    march_bisection_x8, march_bounded_relaxed_x8, march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8, FbmTerrain, HeightField,
     Terrain, TerrainMarch, TerrainShader, TERRAIN_LANES,
 };
 
@@ -148,7 +157,9 @@ fn march_of_eight_rays_is_the_scalar_march() {
 /// Every pixel of the span path against `shade`, and the counters.
 fn assert_spans_equal(scene: &sdf_core::scene::Scene<TerrainScene>, method: TerrainMarch) {
     let (w, h) = (213, 120); // not a multiple of eight: the last span is short
-    let shader = TerrainShader::new(scene, method);
+    let mut shader = TerrainShader::new(scene, method);
+    // Without over-relaxation the packet path is the plain code bit for bit.
+    shader.relaxation = 1.0;
     let mut plain = Counters::default();
     let mut span = Counters::default();
     let mut out = [Vec3::ZERO; TERRAIN_LANES];
@@ -293,4 +304,113 @@ fn bisection_march_of_eight_rays_is_the_scalar_march() {
     }
     eprintln!("bisection: hit, miss, step limit, inside, invalid: {outcomes:?}");
     assert!(outcomes[0] > 1000 && outcomes[1] > 1000 && outcomes[2] > 10);
+}
+
+/// The plain frame (`shade`, one ray at a time) and the packet frame (`shade_span`, relaxed)
+/// as RGB8 images, with each pixel's primary march.
+fn frames(
+    scene: &sdf_core::scene::Scene<TerrainScene>,
+    w: u32,
+    h: u32,
+) -> (image::RgbImage, image::RgbImage, Vec<(Outcome, Outcome)>) {
+    let shader = TerrainShader::new(scene, TerrainMarch::Bounded);
+    assert!(shader.relaxation > 1.0, "the chapter relaxes its packet march");
+    let mut plain = image::RgbImage::new(w, h);
+    let mut fast = image::RgbImage::new(w, h);
+    let mut outcomes = Vec::new();
+    let to8 = |c: Vec3| {
+        image::Rgb([c.x, c.y, c.z].map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8))
+    };
+    let mut c = Counters::default();
+    let mut out = [Vec3::ZERO; TERRAIN_LANES];
+    let mut steps = [0u32; TERRAIN_LANES];
+    for y in 0..h {
+        for x0 in (0..w).step_by(TERRAIN_LANES) {
+            let n = (w - x0).min(TERRAIN_LANES as u32) as usize;
+            shader.shade_span(x0, y, w, h, &mut out[..n], &mut steps[..n], &mut c);
+            let rays: [Ray; TERRAIN_LANES] = std::array::from_fn(|i| {
+                scene
+                    .camera
+                    .ray_for_pixel(x0 + (i as u32).min(n as u32 - 1), y, w, h)
+            });
+            let active = ((1u32 << n) - 1) as u8;
+            let (relaxed, _) = {
+                let r = shader.trace_x8(&rays, active, &scene.march);
+                (r, ())
+            };
+            for i in 0..n {
+                let x = x0 + i as u32;
+                fast.put_pixel(x, y, to8(out[i]));
+                plain.put_pixel(x, y, to8(shader.shade(x, y, w, h, &mut c)));
+                let (r_plain, _) = shader.trace(&rays[i], &scene.march);
+                let (r_fast, water) = relaxed[i];
+                outcomes.push((r_plain.outcome, r_fast.outcome));
+                if r_fast.outcome == Outcome::Hit && !water {
+                    // A relaxed hit is a point above the ground within the threshold.
+                    let Terrain::Fbm(f) = &scene.sdf.terrain else {
+                        unreachable!()
+                    };
+                    let p = rays[i].at(r_fast.t);
+                    let gap = p.y - f.height(p.x, p.z);
+                    assert!(
+                        gap > -scene.march.threshold(r_fast.t) && gap < scene.march.threshold(r_fast.t),
+                        "pixel ({x}, {y}): gap {gap} at t {}",
+                        r_fast.t
+                    );
+                }
+            }
+        }
+    }
+    (plain, fast, outcomes)
+}
+
+#[test]
+fn relaxed_frames_are_the_plain_frames_within_the_golden_tolerance() {
+    use sdf_tests::golden::{compare, Tolerance};
+    let _ = march_bounded_relaxed_x8;
+    for time in [0.0, 2.0, 11.0] {
+        let scene = TerrainScene::scene(time, TerrainScene::with_octaves(7));
+        let (plain, fast, outcomes) = frames(&scene, 640, 360);
+        let whole = compare(&fast, &plain, &Tolerance::STRICT_RENDER);
+        // Where the plain march ran out of steps it has no answer (the pixel shows sky unless
+        // it ended near the ground); the relaxed march, taking fewer steps, often has one.
+        // Those pixels are counted, not compared.
+        let mut answered = plain.clone();
+        let mut gave_up = 0;
+        for (k, (o, _)) in outcomes.iter().enumerate() {
+            if *o == Outcome::StepLimit {
+                let (x, y) = (k as u32 % 640, k as u32 / 640);
+                answered.put_pixel(x, y, *fast.get_pixel(x, y));
+                gave_up += 1;
+            }
+        }
+        let cmp = compare(&fast, &answered, &Tolerance::STRICT_RENDER);
+        let hit = |o: Outcome| o == Outcome::Hit;
+        let differ: Vec<_> = outcomes.iter().filter(|(a, b)| hit(*a) != hit(*b)).collect();
+        let agree = 1.0 - differ.len() as f64 / outcomes.len() as f64;
+        let not_limits = differ
+            .iter()
+            .filter(|(a, _)| *a != Outcome::StepLimit)
+            .count();
+        eprintln!(
+            "time {time}: where the plain march answered, {:.3} % of the pixels off by more \
+             than 8 levels, mean {:.3} levels, max {}; the whole frame {:.3} % off, mean {:.3}; \
+             {gave_up} plain step limits; hit masks agree on {:.3} % ({} pixels differ, \
+             {not_limits} of them not a plain step limit)",
+            100.0 * cmp.off_fraction,
+            cmp.mean_levels,
+            cmp.max_levels,
+            100.0 * whole.off_fraction,
+            whole.mean_levels,
+            100.0 * agree,
+            differ.len()
+        );
+        assert!(cmp.within(&Tolerance::STRICT_RENDER), "time {time}: {cmp:?}");
+        assert!(agree >= 0.995, "time {time}: masks agree on {agree}");
+        assert!(
+            not_limits * 20 <= differ.len().max(20),
+            "time {time}: {not_limits} of {} differing masks where the plain march did not give up",
+            differ.len()
+        );
+    }
 }

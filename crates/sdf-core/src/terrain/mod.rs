@@ -30,7 +30,8 @@ mod texture;
 pub use fbm::FbmTerrain;
 pub use march::{march_terrain, TerrainMarch};
 pub use packet::{
-    march_bisection_x8, march_bounded_x8, terrain_shadow_x8, BoundX8, TERRAIN_LANES,
+    march_bisection_x8, march_bounded_relaxed_x8, march_bounded_x8, terrain_shadow_x8, BoundX8,
+    TERRAIN_LANES,
 };
 pub use shader::{terrain_shadow, TerrainShader};
 pub use texture::TextureHeightField;

@@ -334,6 +334,26 @@ pub fn march_bounded_x8(
     settings: &MarchSettings,
     active: u8,
 ) -> [MarchResult; TERRAIN_LANES] {
+    march_bounded_relaxed_x8(field, rays, max_distance, settings, 1.0, active)
+}
+
+/// [`march_bounded_x8`] with over-relaxed steps (Keinert et al. 2014): each step is `ω` times
+/// the bound; where the sphere at the new point and the one before it do not overlap (`d +
+/// d_prev < step`, always so when the new point is below the ground), the segment between is
+/// not known to be empty: the lane goes back to the safe step from the point before and
+/// marches on with `ω = 1`. A hit is only taken at a point whose segment is known empty, and a
+/// miss only when the safe step passes `max_distance`. `ω = 1` is [`march_bounded_x8`] bit for
+/// bit; `ω > 1` ends on the same surface by the same test, at other steps (not bit-equal:
+/// `tests/tests/terrain_packets.rs` states the tolerance).
+#[must_use]
+pub fn march_bounded_relaxed_x8(
+    field: &FbmTerrain,
+    rays: &[Ray; TERRAIN_LANES],
+    max_distance: &[f32; TERRAIN_LANES],
+    settings: &MarchSettings,
+    relaxation: f32,
+    active: u8,
+) -> [MarchResult; TERRAIN_LANES] {
     let mut out = [MarchResult {
         outcome: Outcome::Miss,
         t: 0.0,
@@ -354,6 +374,11 @@ pub fn march_bounded_x8(
     let mut running = active;
     let mut p = [Vec3::ZERO; TERRAIN_LANES];
     let mut step = 1;
+    // Over-relaxation: each lane's factor, the point before, its safe step and the step taken.
+    let mut omega = [relaxation.max(1.0); TERRAIN_LANES];
+    let mut t_prev = [0.0_f32; TERRAIN_LANES];
+    let mut safe_prev = [0.0_f32; TERRAIN_LANES];
+    let mut taken = [0.0_f32; TERRAIN_LANES];
     while running != 0 && step <= settings.max_steps {
         for i in 0..TERRAIN_LANES {
             if running & (1 << i) != 0 {
@@ -376,6 +401,12 @@ pub fn march_bounded_x8(
                     result(Outcome::Invalid, t[i], evals[i], step, last[i]),
                     &mut running,
                 );
+                continue;
+            }
+            if omega[i] > 1.0 && step > 1 && d.max(0.0) * settings.step_factor + safe_prev[i] < taken[i] {
+                // The spheres do not overlap: back to the safe step, no more relaxing.
+                omega[i] = 1.0;
+                t[i] = t_prev[i] + safe_prev[i];
                 continue;
             }
             last[i] = d;
@@ -412,7 +443,15 @@ pub fn march_bounded_x8(
                     continue;
                 }
             }
-            let next = t[i] + d.max(0.0) * settings.step_factor;
+            let safe = d.max(0.0) * settings.step_factor;
+            let mut next = t[i] + safe;
+            if omega[i] > 1.0 {
+                let relaxed = t[i] + safe * omega[i];
+                if relaxed <= max_distance[i] {
+                    next = relaxed;
+                }
+                (t_prev[i], safe_prev[i], taken[i]) = (t[i], safe, next - t[i]);
+            }
             if !(next <= max_distance[i]) {
                 let t = if next.is_finite() {
                     next

@@ -66,13 +66,25 @@ pub struct TerrainShader<'a> {
     pub scene: &'a Scene<TerrainScene>,
     /// How primary (and lake reflection) rays march the height field.
     pub method: TerrainMarch,
+    /// Over-relaxation of the packet path's bounded primary march
+    /// ([`march_bounded_relaxed_x8`]); 1 is the plain march bit for bit. Default
+    /// [`TerrainShader::RELAXATION`]. The plain path (`accel::textbook()`, `shade`) ignores it.
+    pub relaxation: f32,
 }
 
 impl<'a> TerrainShader<'a> {
+    /// The packet path's over-relaxation: 1.6 took 35 % fewer primary steps in the default
+    /// frame than 1 (1.2: 16 %, 1.4: 28 %, 1.8: 9 %, it fails the overlap test too often).
+    pub const RELAXATION: f32 = 1.6;
+
     /// A shader for `scene` marching with `method`.
     #[must_use]
     pub fn new(scene: &'a Scene<TerrainScene>, method: TerrainMarch) -> TerrainShader<'a> {
-        TerrainShader { scene, method }
+        TerrainShader {
+            scene,
+            method,
+            relaxation: Self::RELAXATION,
+        }
     }
 
     fn sun(&self) -> (Vec3, Vec3, Shadows) {
@@ -137,10 +149,11 @@ impl<'a> TerrainShader<'a> {
     }
 
     /// [`TerrainShader::trace`] of eight rays (lanes outside `active` return a zero-step
-    /// miss): the packet marches [`march_bounded_x8`] and [`march_bisection_x8`] when the
-    /// terrain is an fbm and the fast paths are on; else (a height map, the talk's march)
-    /// ray by ray. Equal to
-    /// `trace` lane by lane, bit for bit.
+    /// miss): the packet marches [`march_bounded_relaxed_x8`] and [`march_bisection_x8`]
+    /// when the terrain is an fbm and the fast paths are on; else (a height map, the talk's
+    /// march) ray by ray. Equal to `trace` lane by lane, bit for bit, with `relaxation` 1;
+    /// with more, the same surface at other steps (`tests/tests/terrain_packets.rs` states
+    /// the tolerance).
     #[must_use]
     pub fn trace_x8(
         &self,
@@ -178,7 +191,14 @@ impl<'a> TerrainShader<'a> {
                         min_step,
                         active,
                     ),
-                    _ => march_bounded_x8(fbm, rays, &max_distance, settings, active),
+                    _ => march_bounded_relaxed_x8(
+                        fbm,
+                        rays,
+                        &max_distance,
+                        settings,
+                        self.relaxation,
+                        active,
+                    ),
                 };
                 for i in 0..TERRAIN_LANES {
                     if active & (1 << i) != 0 {
