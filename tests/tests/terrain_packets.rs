@@ -5,7 +5,7 @@
 //! `relaxation` 1) ([`TerrainShader`]'s `shade_span` against its
 //! `shade`, pixel by pixel, with the counters).
 //!
-//! The over-relaxed march ([`march_bounded_relaxed_x8`], the chapter's default on the packet
+//! The over-relaxed march (`march_bounded_relaxed_x8`, the chapter's default on the packet
 //! path) takes other steps, so it is held to a tolerance instead: its frames against the plain
 //! frames within `Tolerance::STRICT_RENDER` (the golden tests' tolerance) on every pixel where
 //! the plain march answered (not a step limit: there the relaxed march, with steps to spare,
@@ -20,8 +20,8 @@ use sdf_core::ray::Ray;
 use sdf_core::scenes::TerrainScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::terrain::{
-    march_bisection_x8, march_bounded_relaxed_x8, march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8, FbmTerrain, HeightField,
-    Terrain, TerrainMarch, TerrainShader, TERRAIN_LANES,
+    march_bisection_x8, march_bounded_x8, march_terrain, terrain_shadow, terrain_shadow_x8,
+    FbmTerrain, HeightField, Terrain, TerrainMarch, TerrainShader, TERRAIN_LANES,
 };
 
 fn lcg(s: &mut u64) -> f32 {
@@ -59,21 +59,21 @@ fn bound_of_eight_points_is_the_scalar_bound() {
                 0xff
             };
             let b = f.distance_bound_x8(&p, active);
-            for i in 0..TERRAIN_LANES {
+            for (i, &q) in p.iter().enumerate() {
                 if active & (1 << i) == 0 {
                     continue;
                 }
-                let want = f.distance_bound(p[i]);
+                let want = f.distance_bound(q);
                 assert!(
                     same(b.bound[i], want),
                     "{octaves} octaves, {}: lane {} vs scalar {want}",
-                    p[i],
+                    q,
                     b.bound[i]
                 );
                 if b.full[i] {
                     full += 1;
-                    let h = f.height(p[i].x, p[i].z);
-                    assert!(same(b.height[i], h), "{}: {} vs {h}", p[i], b.height[i]);
+                    let h = f.height(q.x, q.z);
+                    assert!(same(b.height[i], h), "{q}: {} vs {h}", b.height[i]);
                 }
                 checked += 1;
             }
@@ -230,7 +230,12 @@ fn heights_and_shadows_of_eight_points_are_the_scalar_ones() {
                 assert_eq!(sh[i], (1.0, 0));
                 continue;
             }
-            assert!(same(h[i], f.height(x[i], z[i])), "height at {}, {}", x[i], z[i]);
+            assert!(
+                same(h[i], f.height(x[i], z[i])),
+                "height at {}, {}",
+                x[i],
+                z[i]
+            );
             let want = terrain_shadow(&f, o[i], sun, k, steps);
             assert!(
                 same(sh[i].0, want.0) && sh[i].1 == want.1,
@@ -280,7 +285,8 @@ fn bisection_march_of_eight_rays_is_the_scalar_march() {
             }
             let active = if k % 4 == 1 { 0b0110_1101 } else { 0xff };
             let method = TerrainMarch::Bisection { factor, min_step };
-            let got = march_bisection_x8(f, &r8, &max_distance, &settings, factor, min_step, active);
+            let got =
+                march_bisection_x8(f, &r8, &max_distance, &settings, factor, min_step, active);
             for i in 0..TERRAIN_LANES {
                 if active & (1 << i) == 0 {
                     continue;
@@ -314,13 +320,15 @@ fn frames(
     h: u32,
 ) -> (image::RgbImage, image::RgbImage, Vec<(Outcome, Outcome)>) {
     let shader = TerrainShader::new(scene, TerrainMarch::Bounded);
-    assert!(shader.relaxation > 1.0, "the chapter relaxes its packet march");
+    assert!(
+        shader.relaxation > 1.0,
+        "the chapter relaxes its packet march"
+    );
     let mut plain = image::RgbImage::new(w, h);
     let mut fast = image::RgbImage::new(w, h);
     let mut outcomes = Vec::new();
-    let to8 = |c: Vec3| {
-        image::Rgb([c.x, c.y, c.z].map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8))
-    };
+    let to8 =
+        |c: Vec3| image::Rgb([c.x, c.y, c.z].map(|v| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8));
     let mut c = Counters::default();
     let mut out = [Vec3::ZERO; TERRAIN_LANES];
     let mut steps = [0u32; TERRAIN_LANES];
@@ -334,10 +342,7 @@ fn frames(
                     .ray_for_pixel(x0 + (i as u32).min(n as u32 - 1), y, w, h)
             });
             let active = ((1u32 << n) - 1) as u8;
-            let (relaxed, _) = {
-                let r = shader.trace_x8(&rays, active, &scene.march);
-                (r, ())
-            };
+            let relaxed = shader.trace_x8(&rays, active, &scene.march);
             for i in 0..n {
                 let x = x0 + i as u32;
                 fast.put_pixel(x, y, to8(out[i]));
@@ -353,7 +358,8 @@ fn frames(
                     let p = rays[i].at(r_fast.t);
                     let gap = p.y - f.height(p.x, p.z);
                     assert!(
-                        gap > -scene.march.threshold(r_fast.t) && gap < scene.march.threshold(r_fast.t),
+                        gap > -scene.march.threshold(r_fast.t)
+                            && gap < scene.march.threshold(r_fast.t),
                         "pixel ({x}, {y}): gap {gap} at t {}",
                         r_fast.t
                     );
@@ -367,7 +373,6 @@ fn frames(
 #[test]
 fn relaxed_frames_are_the_plain_frames_within_the_golden_tolerance() {
     use sdf_tests::golden::{compare, Tolerance};
-    let _ = march_bounded_relaxed_x8;
     for time in [0.0, 2.0, 11.0] {
         let scene = TerrainScene::scene(time, TerrainScene::with_octaves(7));
         let (plain, fast, outcomes) = frames(&scene, 640, 360);
@@ -386,7 +391,10 @@ fn relaxed_frames_are_the_plain_frames_within_the_golden_tolerance() {
         }
         let cmp = compare(&fast, &answered, &Tolerance::STRICT_RENDER);
         let hit = |o: Outcome| o == Outcome::Hit;
-        let differ: Vec<_> = outcomes.iter().filter(|(a, b)| hit(*a) != hit(*b)).collect();
+        let differ: Vec<_> = outcomes
+            .iter()
+            .filter(|(a, b)| hit(*a) != hit(*b))
+            .collect();
         let agree = 1.0 - differ.len() as f64 / outcomes.len() as f64;
         let not_limits = differ
             .iter()
@@ -405,7 +413,10 @@ fn relaxed_frames_are_the_plain_frames_within_the_golden_tolerance() {
             100.0 * agree,
             differ.len()
         );
-        assert!(cmp.within(&Tolerance::STRICT_RENDER), "time {time}: {cmp:?}");
+        assert!(
+            cmp.within(&Tolerance::STRICT_RENDER),
+            "time {time}: {cmp:?}"
+        );
         assert!(agree >= 0.995, "time {time}: masks agree on {agree}");
         assert!(
             not_limits * 20 <= differ.len().max(20),

@@ -45,7 +45,7 @@ fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
 fn finish(h: i32x8) -> f32x8 {
     // Logical shifts of the u32 as arithmetic shifts of the i32, masked.
     let mut h = h ^ ((h >> 15_i32) & i32x8::splat(0x1_ffff));
-    h = h * i32x8::splat(0x2c1b_3c6d_u32 as i32);
+    h *= i32x8::splat(0x2c1b_3c6d_u32 as i32);
     h ^= (h >> 12_i32) & i32x8::splat(0xf_ffff);
     let top: i32x8 = (h >> 8_i32) & i32x8::splat(0xff_ffff);
     top.round_float() * f32x8::splat(2.0 / 16_777_216.0) - f32x8::ONE
@@ -126,9 +126,9 @@ impl FbmTerrain {
             return out;
         };
         if !(reach * top_scale < FLOOR_LIMIT) {
-            for i in 0..TERRAIN_LANES {
+            for (i, q) in p.iter().enumerate() {
                 if active & (1 << i) != 0 {
-                    out.bound[i] = self.distance_bound(p[i]);
+                    out.bound[i] = self.distance_bound(*q);
                 }
             }
             return out;
@@ -403,7 +403,10 @@ pub fn march_bounded_relaxed_x8(
                 );
                 continue;
             }
-            if omega[i] > 1.0 && step > 1 && d.max(0.0) * settings.step_factor + safe_prev[i] < taken[i] {
+            if omega[i] > 1.0
+                && step > 1
+                && d.max(0.0) * settings.step_factor + safe_prev[i] < taken[i]
+            {
                 // The spheres do not overlap: back to the safe step, no more relaxing.
                 omega[i] = 1.0;
                 t[i] = t_prev[i] + safe_prev[i];

@@ -220,7 +220,11 @@ impl<'a> TerrainShader<'a> {
     /// The sun's [`terrain_shadow`] from eight origins (lanes outside `active` give
     /// `(1, 0)`): in packet lanes over an fbm with the fast paths on, else ray by ray. Equal
     /// lane by lane, bit for bit.
-    fn shadows_x8(&self, origins: &[Vec3; TERRAIN_LANES], active: u8) -> [(f32, u32); TERRAIN_LANES] {
+    fn shadows_x8(
+        &self,
+        origins: &[Vec3; TERRAIN_LANES],
+        active: u8,
+    ) -> [(f32, u32); TERRAIN_LANES] {
         let (sun, _, mode) = self.sun();
         let k = Self::shadow_k(mode);
         let steps = self.scene.effects.shadow_steps;
@@ -244,7 +248,11 @@ impl<'a> TerrainShader<'a> {
     /// The lake's reflection marches of eight rays (lanes outside `active` give a zero-step
     /// miss): [`march_bisection_x8`] over an fbm with the fast paths on, else ray by ray.
     /// Equal to [`TerrainShader::water`]'s march lane by lane, bit for bit.
-    fn reflections_x8(&self, rays: &[Ray; TERRAIN_LANES], active: u8) -> [MarchResult; TERRAIN_LANES] {
+    fn reflections_x8(
+        &self,
+        rays: &[Ray; TERRAIN_LANES],
+        active: u8,
+    ) -> [MarchResult; TERRAIN_LANES] {
         let settings = self.reflection_settings();
         let terrain = &self.scene.sdf.terrain;
         match (terrain, TerrainMarch::BISECTION) {
@@ -252,7 +260,15 @@ impl<'a> TerrainShader<'a> {
                 if !crate::accel::textbook() =>
             {
                 let max_distance = [settings.max_distance; TERRAIN_LANES];
-                march_bisection_x8(fbm, rays, &max_distance, &settings, factor, min_step, active)
+                march_bisection_x8(
+                    fbm,
+                    rays,
+                    &max_distance,
+                    &settings,
+                    factor,
+                    min_step,
+                    active,
+                )
             }
             _ => {
                 let mut out = [MarchResult {
@@ -264,7 +280,8 @@ impl<'a> TerrainShader<'a> {
                 }; TERRAIN_LANES];
                 for i in 0..TERRAIN_LANES {
                     if active & (1 << i) != 0 {
-                        out[i] = march_terrain(terrain, &rays[i], &settings, TerrainMarch::BISECTION);
+                        out[i] =
+                            march_terrain(terrain, &rays[i], &settings, TerrainMarch::BISECTION);
                     }
                 }
                 out
@@ -442,7 +459,7 @@ impl<'a> TerrainShader<'a> {
             c.sdf_evals += 1;
             c.reflection_evals += 1;
             let col = self.ground(q, -refl_dir, false, c);
-            let (through, fog) = self.fog(&rray, r.t);
+            let (through, fog) = self.fog(rray, r.t);
             col * through + fog * (1.0 - through)
         } else {
             self.sky(refl_dir)
@@ -497,7 +514,10 @@ impl PixelShader for TerrainShader<'_> {
             dir: Vec3::Y,
         }; TERRAIN_LANES];
         for (i, ray) in rays.iter_mut().enumerate().take(n) {
-            *ray = self.scene.camera.ray_for_pixel(x0 + i as u32, y, width, height);
+            *ray = self
+                .scene
+                .camera
+                .ray_for_pixel(x0 + i as u32, y, width, height);
         }
         let active = ((1_u32 << n) - 1) as u8;
         let settings = self.scene.march;
@@ -537,10 +557,13 @@ impl PixelShader for TerrainShader<'_> {
         let mut origins = [Vec3::ZERO; TERRAIN_LANES];
         let mut casting = 0_u8;
         for i in 0..n {
-            if let Some((_, GroundPoint {
-                shadow_origin: Some(o),
-                ..
-            })) = ground[i]
+            if let Some((
+                _,
+                GroundPoint {
+                    shadow_origin: Some(o),
+                    ..
+                },
+            )) = ground[i]
             {
                 origins[i] = o;
                 casting |= 1 << i;
