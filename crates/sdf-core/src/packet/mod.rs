@@ -10,12 +10,17 @@
 //! the same outcome, `t`, step count and last distance bit for bit (the tests hold them
 //! equal). Lanes that have stopped are masked out; their evaluations are not counted.
 
+mod domain;
 mod march;
 mod normals;
 mod primitives;
 mod shadows;
 mod vec;
 
+pub use domain::{
+    dom_bend_x8, dom_twist_x8, op_fold_tetra_x8, op_mirror_x8, op_plane_fold_x8, op_polar_x8,
+    op_repeat_limited_x8, op_repeat_x8, repeat_cell_x8, sd_capsule_x8, SampleX8,
+};
 pub use march::{march_x8, march_x8_between, MarchX8};
 pub use normals::{gradient_x8, normal_x8};
 pub use primitives::{

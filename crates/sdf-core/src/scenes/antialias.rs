@@ -9,9 +9,14 @@ use crate::camera::{Camera, OrbitCamera};
 use crate::domain::op_repeat_limited;
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
+use crate::packet::{
+    op_repeat_limited_x8, sd_box_x8, sd_capsule_x8, sd_plane_x8, sd_sphere_x8, sd_torus_x8,
+    SampleX8, Vec3x8, F8, LANES,
+};
 use crate::primitives::{sd_box, sd_capsule, sd_plane, sd_sphere, sd_torus};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
+use wide::CmpGt;
 
 /// The anti-aliasing scene.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -137,6 +142,19 @@ impl Sdf for AntialiasScene {
         s
     }
 
+    const SIMD: bool = true;
+
+    /// The whole field in SIMD lanes, bit-equal to `distance`.
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        self.sample_x8(p).distance
+    }
+
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; LANES] {
+        self.sample_x8(p).materials()
+    }
+
     /// The floor `y = 0` and the box around the fence, the turned box (its diagonal), the
     /// upright torus, the sphere and the pole.
     #[inline]
@@ -161,6 +179,69 @@ impl Sdf for AntialiasScene {
             floor: Some(0.0),
             bounds: bounds.grown(0.01),
         })
+    }
+}
+
+impl AntialiasScene {
+    /// `sample` in SIMD lanes, the same operations in the same order (the fence's bars only
+    /// where some lane is near the fence).
+    #[inline]
+    fn sample_x8(&self, p: Vec3x8) -> SampleX8 {
+        let mut s = SampleX8::new(sd_plane_x8(p, 0.0), Self::FLOOR);
+        let f = p - Vec3::new(0.0, 1.0, 2.5);
+        let fb = sd_box_x8(f, Vec3::new(2.0, 1.0, 0.05));
+        let far = fb.cmp_gt(F8::splat(Self::BOUNDING_MARGIN));
+        let fence = if far.all() {
+            fb
+        } else {
+            let bar = op_repeat_limited_x8(f, Vec3::new(0.35, 0.0, 0.0), Vec3::new(5.0, 0.0, 0.0));
+            let bars = sd_box_x8(bar, Vec3::new(0.025, 1.0, 0.025)).fast_min(sd_box_x8(
+                f - Vec3::new(0.0, 0.8, 0.0),
+                Vec3::new(1.95, 0.03, 0.03),
+            ));
+            far.blend(fb, bars)
+        };
+        s = s.union(SampleX8::new(fence, Self::FENCE));
+        let q = p - Vec3::new(-1.5, 0.6, 0.4);
+        const C: f32 = 0.866_025_4;
+        const S: f32 = 0.5;
+        let (c, sn) = (F8::splat(C), F8::splat(S));
+        let r = Vec3x8 {
+            x: c * q.x - sn * q.z,
+            y: q.y,
+            z: sn * q.x + c * q.z,
+        };
+        s = s.union(SampleX8::new(sd_box_x8(r, Vec3::splat(0.6)), Self::BOX));
+        let t = p - Vec3::new(0.6, 0.95, 0.6);
+        let upright = Vec3x8 {
+            x: t.x,
+            y: t.z,
+            z: t.y,
+        };
+        s = s.union(SampleX8::new(sd_torus_x8(upright, 0.7, 0.12), Self::TORUS));
+        s.union(SampleX8::new(
+            sd_sphere_x8(p - Vec3::new(2.0, 0.5, -0.4), 0.5).fast_min(sd_capsule_x8(
+                p,
+                Vec3::new(1.3, 0.0, 1.0),
+                Vec3::new(2.6, 2.4, 1.4),
+                0.04,
+            )),
+            Self::SPHERE,
+        ))
+    }
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+
+    #[test]
+    fn packet_form_equals_scalar() {
+        let region = Aabb::new(Vec3::new(-4.0, -0.5, -3.0), Vec3::new(4.0, 3.0, 3.5));
+        let fence = Aabb::new(Vec3::new(-2.5, -0.1, 2.0), Vec3::new(2.5, 2.5, 3.0));
+        for r in [region, fence] {
+            assert_eq!(crate::packet::lane_mismatch(&AntialiasScene, r, 5000), None);
+        }
     }
 }
 

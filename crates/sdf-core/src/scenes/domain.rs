@@ -18,11 +18,17 @@ use crate::domain::{
 };
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
+use crate::packet::{
+    dom_bend_x8, dom_twist_x8, op_fold_tetra_x8, op_mirror_x8, op_polar_x8,
+    op_repeat_limited_x8, op_repeat_x8, repeat_cell_x8, sd_box_x8, sd_capped_cylinder_x8,
+    sd_capsule_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, SampleX8, Vec3x8, F8, LANES,
+};
 use crate::primitives::{
     sd_box, sd_capped_cylinder, sd_capsule, sd_plane, sd_round_box, sd_sphere,
 };
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
+use wide::CmpGt;
 
 /// Which operator on space the scene shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -291,6 +297,143 @@ impl DomainScene {
         }
     }
 
+    /// [`Self::distorted`] in SIMD lanes, bit-equal lane by lane: the bound everywhere, the
+    /// raw distance (its `sin_cos` per lane) only where some lane is near the bound.
+    #[inline]
+    fn distorted_x8(&self, q: Vec3x8) -> F8 {
+        let bound = match self.mode {
+            DomainMode::Bend => {
+                let h = Self::PLANK_HALF;
+                let swapped = Vec3x8 {
+                    x: q.x,
+                    y: q.z,
+                    z: q.y,
+                };
+                sd_capped_cylinder_x8(swapped, Vec2::new(h.x, h.y).length(), h.z)
+            }
+            _ => {
+                let h = Self::COLUMN_HALF;
+                sd_capped_cylinder_x8(q, Vec2::new(h.x, h.z).length(), h.y)
+            }
+        };
+        let far = bound.cmp_gt(F8::splat(Self::BOUNDING_MARGIN));
+        let near = !(far.move_mask() as u32) & 0xFF;
+        if near == 0 {
+            return bound;
+        }
+        let raw = match self.mode {
+            DomainMode::Twist => {
+                sd_box_x8(dom_twist_x8(q, self.strength, near), Self::COLUMN_HALF)
+            }
+            DomainMode::Bend => sd_box_x8(dom_bend_x8(q, self.strength, near), Self::PLANK_HALF),
+            _ => bound,
+        };
+        let d = if self.corrected {
+            bound.fast_max(raw / F8::splat(self.lipschitz))
+        } else {
+            bound.fast_max(raw)
+        };
+        far.blend(bound, d)
+    }
+
+    /// `objects` in SIMD lanes, bit-equal lane by lane; the material ids only when `IDS`
+    /// (infinite repetition's alternating colours are worked out per lane).
+    #[inline]
+    fn objects_x8<const IDS: bool>(&self, p: Vec3x8) -> SampleX8 {
+        let margin = F8::splat(Self::BOUNDING_MARGIN);
+        match self.mode {
+            DomainMode::Repeat => {
+                let period = Vec3::new(1.6, 0.0, 1.6);
+                let q = p - Vec3::new(0.0, 0.45, 0.0);
+                let d = sd_sphere_x8(op_repeat_x8(q, period), 0.45);
+                let mut s = SampleX8::new(d, Self::OBJECT);
+                if IDS {
+                    let cell = repeat_cell_x8(q, period);
+                    let sum = (cell.x + cell.z).to_array();
+                    s.material = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                        f32::from(if sum[i].rem_euclid(2.0) < 0.5 {
+                            Self::OBJECT
+                        } else {
+                            Self::ACCENT
+                        })
+                    }));
+                }
+                s
+            }
+            DomainMode::RepeatLimited => {
+                let q = p - Vec3::new(0.0, 0.7, 0.0);
+                let b = sd_box_x8(q, Vec3::new(2.7, 0.7, 2.7));
+                let far = b.cmp_gt(margin);
+                let bound = SampleX8::new(b, Self::OBJECT);
+                if far.all() {
+                    return bound;
+                }
+                let r =
+                    op_repeat_limited_x8(q, Vec3::new(1.2, 0.0, 1.2), Vec3::new(2.0, 0.0, 2.0));
+                let d = sd_round_box_x8(r, Vec3::new(0.2, 0.6, 0.2), 0.08);
+                bound.or_near(far, SampleX8::new(d, Self::OBJECT))
+            }
+            DomainMode::Mirror => {
+                let q = op_mirror_x8(p, BVec3::new(true, false, true));
+                let arm = sd_capsule_x8(q, Vec3::new(0.0, 0.3, 0.0), Vec3::new(1.3, 1.6, 0.7), 0.18);
+                let ball = sd_sphere_x8(q - Vec3::new(1.3, 1.6, 0.7), 0.4);
+                let foot = sd_sphere_x8(q - Vec3::new(1.5, 0.35, 1.5), 0.35);
+                SampleX8::new(arm, Self::OBJECT)
+                    .union(SampleX8::new(ball.fast_min(foot), Self::ACCENT))
+            }
+            DomainMode::Fold => {
+                let c = Vec3::new(0.0, 1.25, 0.0);
+                let b = sd_sphere_x8(p - c, 2.3);
+                let far = b.cmp_gt(margin);
+                let bound = SampleX8::new(b, Self::OBJECT);
+                if far.all() {
+                    return bound;
+                }
+                const SIZE: f32 = 1.3;
+                let size = F8::splat(SIZE);
+                let q = p - c;
+                let mut z = Vec3x8 {
+                    x: q.x / size,
+                    y: q.y / size,
+                    z: q.z / size,
+                };
+                for _ in 0..5 {
+                    z = op_fold_tetra_x8(z) * F8::splat(2.0) - Vec3::ONE;
+                }
+                let d = sd_sphere_x8(z, 1.0) * size / F8::splat(32.0);
+                bound.or_near(far, SampleX8::new(d, Self::ACCENT))
+            }
+            DomainMode::Polar => {
+                let q = p - Vec3::new(0.0, 0.6, 0.0);
+                let b = sd_capped_cylinder_x8(q, 2.1, 0.6);
+                let far = b.cmp_gt(margin);
+                let bound = SampleX8::new(b, Self::OBJECT);
+                if far.all() {
+                    return bound;
+                }
+                let r = op_polar_x8(q, 8);
+                let block = sd_round_box_x8(
+                    r - Vec3::new(1.6, 0.0, 0.0),
+                    Vec3::new(0.3, 0.5, 0.14),
+                    0.05,
+                );
+                let column = sd_capped_cylinder_x8(q, 0.35, 0.6);
+                let near =
+                    SampleX8::new(block, Self::OBJECT).union(SampleX8::new(column, Self::ACCENT));
+                bound.or_near(far, near)
+            }
+            DomainMode::Twist | DomainMode::Bend => {
+                SampleX8::new(self.distorted_x8(p - Self::CENTRE), Self::OBJECT)
+            }
+        }
+    }
+
+    /// `sample` in SIMD lanes (the floor, then the mode's object).
+    #[inline]
+    fn sample_x8<const IDS: bool>(&self, p: Vec3x8) -> SampleX8 {
+        SampleX8::new(sd_plane_x8(p, 0.0), Self::FLOOR).union(self.objects_x8::<IDS>(p))
+    }
+
     /// The default view: from the front right, above, the object in the middle.
     #[must_use]
     pub fn orbit() -> OrbitCamera {
@@ -357,6 +500,19 @@ impl Sdf for DomainScene {
         Sample::new(sd_plane(p, 0.0), Self::FLOOR).union(self.objects(p))
     }
 
+    const SIMD: bool = true;
+
+    /// Every mode in SIMD lanes, bit-equal to `distance` (`packet::lane_mismatch` checks it).
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        self.sample_x8::<false>(p).distance
+    }
+
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; LANES] {
+        self.sample_x8::<true>(p).materials()
+    }
+
     /// The floor `y = 0` and a box around each mode's object (for infinite repetition, the
     /// slab of heights the spheres fill: unbounded in x and z).
     #[inline]
@@ -410,6 +566,27 @@ mod layout_tests {
                     None,
                     "{mode:?} corrected={corrected}"
                 );
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+
+    #[test]
+    fn packet_form_equals_scalar_in_every_mode() {
+        let region = Aabb::new(Vec3::new(-4.0, -0.5, -4.0), Vec3::new(4.0, 4.0, 4.0));
+        // Near the objects too, where the bounds switch to the exact fields.
+        let near = Aabb::new(Vec3::new(-2.5, -0.1, -2.5), Vec3::new(2.5, 3.0, 2.5));
+        for mode in DomainMode::ALL {
+            for corrected in [true, false] {
+                let scene = DomainScene::new(mode, mode.default_strength(), corrected);
+                for r in [region, near] {
+                    let mismatch = crate::packet::lane_mismatch(&scene, r, 3000);
+                    assert_eq!(mismatch, None, "{mode:?} corrected={corrected}");
+                }
             }
         }
     }

@@ -8,6 +8,10 @@ use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::occlusion::AmbientOcclusion;
+use crate::packet::{
+    sd_box_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8, SampleX8, Vec3x8, F8,
+    LANES,
+};
 use crate::primitives::{sd_box, sd_plane, sd_round_box, sd_sphere, sd_torus};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
@@ -143,5 +147,66 @@ impl Sdf for OcclusionScene {
                 Self::TORUS,
             ))
             .union(Sample::new(steps.min(block), Self::BOXES))
+    }
+
+    const SIMD: bool = true;
+
+    /// The whole field in SIMD lanes, bit-equal to `distance`.
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        self.sample_x8(p).distance
+    }
+
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; LANES] {
+        self.sample_x8(p).materials()
+    }
+}
+
+impl OcclusionScene {
+    /// `sample` in SIMD lanes, the same operations in the same order.
+    #[inline]
+    fn sample_x8(&self, p: Vec3x8) -> SampleX8 {
+        let walls = (F8::splat(Self::BACK) - p.z).fast_min(p.x - F8::splat(Self::LEFT));
+        let steps = sd_box_x8(p - Vec3::new(-2.4, 0.25, 0.3), Vec3::new(0.6, 0.25, 0.9))
+            .fast_min(sd_box_x8(
+                p - Vec3::new(-2.55, 0.75, 0.6),
+                Vec3::new(0.45, 0.25, 0.6),
+            ))
+            .fast_min(sd_box_x8(
+                p - Vec3::new(-2.7, 1.25, 0.9),
+                Vec3::new(0.3, 0.25, 0.3),
+            ));
+        let block = sd_round_box_x8(
+            p - Vec3::new(-0.4, 0.5, 1.5),
+            Vec3::new(0.5, 0.5, 0.5),
+            0.04,
+        );
+        SampleX8::new(sd_plane_x8(p, 0.0), Self::FLOOR)
+            .union(SampleX8::new(walls, Self::WALL))
+            .union(SampleX8::new(
+                sd_sphere_x8(p - Self::SPHERE_CENTRE, Self::SPHERE_RADIUS),
+                Self::SPHERE,
+            ))
+            .union(SampleX8::new(
+                sd_torus_x8(p - Self::TORUS_CENTRE, 0.6, 0.2),
+                Self::TORUS,
+            ))
+            .union(SampleX8::new(steps.fast_min(block), Self::BOXES))
+    }
+}
+
+#[cfg(test)]
+mod packet_tests {
+    use super::*;
+    use crate::accel::Aabb;
+
+    #[test]
+    fn packet_form_equals_scalar() {
+        let region = Aabb::new(Vec3::new(-3.5, -0.5, -4.0), Vec3::new(3.5, 3.0, 2.5));
+        assert_eq!(
+            crate::packet::lane_mismatch(&OcclusionScene, region, 5000),
+            None
+        );
     }
 }
