@@ -27,6 +27,7 @@ use crate::camera::Camera;
 use crate::counters::Counters;
 use crate::march::{march_along, Outcome};
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
+use crate::packet::{normal_x8, Vec3x8, LANES};
 use crate::ray::Ray;
 use crate::render::SceneShader;
 use crate::sdf::Sdf;
@@ -162,6 +163,87 @@ pub trait SubpixelShader: Sync {
 
     /// The primary step budget.
     fn step_budget(&self) -> u32;
+
+    /// [`Self::shade_at`] of the first `n` (at most [`LANES`]) of `points` into `out`, and
+    /// each one's primary step count into `steps`. The default shades them one by one; a
+    /// shader with a packet path overrides it and must give the same colours and counts.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_at_x8(
+        &self,
+        points: &[Vec2; LANES],
+        n: usize,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3; LANES],
+        steps: &mut [u32; LANES],
+        c: &mut Counters,
+    ) {
+        shade_points_one_by_one(self, points, n, width, height, out, steps, c);
+    }
+}
+
+/// [`SubpixelShader::shade_at_x8`]'s plain definition: each point by `shade_at`.
+#[allow(clippy::too_many_arguments)]
+fn shade_points_one_by_one<T: SubpixelShader + ?Sized>(
+    shader: &T,
+    points: &[Vec2; LANES],
+    n: usize,
+    width: u32,
+    height: u32,
+    out: &mut [Vec3; LANES],
+    steps: &mut [u32; LANES],
+    c: &mut Counters,
+) {
+    for i in 0..n.min(LANES) {
+        let before = c.primary_steps;
+        out[i] = shader.shade_at(points[i].x, points[i].y, width, height, c);
+        steps[i] = (c.primary_steps - before) as u32;
+    }
+}
+
+/// Shade the sub-samples of a span's pixels eight at a time through
+/// [`SubpixelShader::shade_at_x8`]: pixel `i` of the span (for `i < len` where `take(i)`)
+/// gets `offsets` added to `sums[i]` in order, and their steps to `steps[i]`.
+#[allow(clippy::too_many_arguments)]
+fn shade_span_samples<T: SubpixelShader>(
+    shader: &T,
+    offsets: &[Vec2],
+    x0: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    len: usize,
+    take: impl Fn(usize) -> bool,
+    sums: &mut [Vec3; LANES],
+    steps: &mut [u32; LANES],
+    c: &mut Counters,
+) {
+    let mut points = [Vec2::ZERO; LANES];
+    let mut owner = [0usize; LANES];
+    let mut n = 0;
+    let mut flush = |points: &[Vec2; LANES], owner: &[usize; LANES], n: usize, c: &mut Counters| {
+        let mut colours = [Vec3::ZERO; LANES];
+        let mut st = [0u32; LANES];
+        shader.shade_at_x8(points, n, width, height, &mut colours, &mut st, c);
+        for l in 0..n {
+            sums[owner[l]] += colours[l];
+            steps[owner[l]] += st[l];
+        }
+    };
+    for i in (0..len.min(LANES)).filter(|&i| take(i)) {
+        for o in offsets {
+            points[n] = Vec2::new((x0 + i as u32) as f32 + o.x, y as f32 + o.y);
+            owner[n] = i;
+            n += 1;
+            if n == LANES {
+                flush(&points, &owner, n, c);
+                n = 0;
+            }
+        }
+    }
+    if n > 0 {
+        flush(&points, &owner, n, c);
+    }
 }
 
 /// The ray through the image point `(x, y)` (continuous pixel coordinates).
@@ -181,6 +263,68 @@ impl<S: Sdf> SubpixelShader for SceneShader<'_, S> {
 
     fn step_budget(&self) -> u32 {
         self.scene.march.max_steps
+    }
+
+    /// The points' rays march as one packet (through the layout when the shader marches
+    /// less), their normals and materials eight at once; each is then shaded by the plain
+    /// `radiance` from its marched hit. Bit-equal to `shade_at` point by point (the packet
+    /// march, `normal_x8` and `material_x8` are); off without a packet form or under
+    /// [`crate::accel::textbook`].
+    #[allow(clippy::too_many_arguments)]
+    fn shade_at_x8(
+        &self,
+        points: &[Vec2; LANES],
+        n: usize,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3; LANES],
+        steps: &mut [u32; LANES],
+        c: &mut Counters,
+    ) {
+        let scene = self.scene;
+        let n = n.min(LANES);
+        if !S::SIMD || scene.march.relaxation > 1.0 || crate::accel::textbook() || n == 0 {
+            shade_points_one_by_one(self, points, n, width, height, out, steps, c);
+            return;
+        }
+        let rays: [Ray; LANES] = std::array::from_fn(|i| {
+            let q = points[i.min(n - 1)];
+            ray_at(self.camera(), q.x, q.y, width, height)
+        });
+        let active = (1u32 << n) - 1;
+        let results = match self.layout() {
+            Some(layout) => {
+                crate::accel::march_layout_x8(&scene.sdf, &layout, &rays, active, &scene.march)
+            }
+            None => {
+                let (o, d) = crate::shading::packet_of(&rays);
+                crate::packet::march_x8(&scene.sdf, o, d, active, &scene.march).results
+            }
+        };
+        // Normals and materials where some ray stopped at (or next to) a surface; the plain
+        // shading decides per ray whether it is one.
+        let surfaces = results[..n]
+            .iter()
+            .any(|r| matches!(r.outcome, Outcome::Hit | Outcome::StepLimit));
+        let at = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].at(results[i].t)));
+        let wants_normal = scene.effects.shading.uses_lights() || self.plan.bounces > 0;
+        let normals = (surfaces && wants_normal).then(|| {
+            let back = Vec3x8::from_lanes(&std::array::from_fn(|i| -rays[i].dir));
+            normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+        });
+        let materials = surfaces.then(|| scene.sdf.material_x8(at));
+        for i in 0..n {
+            let linear = self.radiance_marched(
+                &rays[i],
+                results[i],
+                normals.map(|v| v[i]),
+                materials.map(|m| m[i]),
+                c,
+            );
+            let q = points[i];
+            out[i] = self.display(linear, Vec2::new(q.x / width as f32, q.y / height as f32));
+            steps[i] = results[i].steps;
+        }
     }
 }
 
@@ -235,6 +379,35 @@ impl<T: SubpixelShader> PixelShader for Supersample<'_, T> {
 
     fn max_steps(&self) -> u32 {
         self.inner.step_budget()
+    }
+
+    /// The span's samples eight at a time ([`SubpixelShader::shade_at_x8`]), summed per
+    /// pixel in the order of the offsets: the same colours and counts as `shade`.
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        c: &mut Counters,
+    ) {
+        let mut sums = [Vec3::ZERO; LANES];
+        let mut counts = [0u32; LANES];
+        let len = out.len().min(LANES);
+        let offsets = &self.offsets;
+        shade_span_samples(
+            self.inner, offsets, x0, y, width, height, len, |_| true, &mut sums, &mut counts, c,
+        );
+        for i in 0..len {
+            if offsets.len() > 1 {
+                c.aa_samples += offsets.len() as u64 - 1;
+                c.aa_pixels += 1;
+            }
+            out[i] = sums[i] / offsets.len().max(1) as f32;
+            steps[i] = counts[i];
+        }
     }
 }
 
@@ -311,6 +484,58 @@ impl<T: SubpixelShader> PixelShader for Refine<'_, T> {
 
     fn max_steps(&self) -> u32 {
         self.inner.step_budget()
+    }
+
+    /// The refined pixels' samples eight at a time ([`SubpixelShader::shade_at_x8`]), each
+    /// pixel's added to its centre in the order of the offsets: the same colours and counts
+    /// as `shade`.
+    fn shade_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        out: &mut [Vec3],
+        steps: &mut [u32],
+        c: &mut Counters,
+    ) {
+        let len = out.len().min(LANES);
+        let row = y as usize * width as usize + x0 as usize;
+        let refined = |i: usize| self.mask[row + i];
+        let mut sums: [Vec3; LANES] = std::array::from_fn(|i| {
+            if i < len {
+                let [r, g, b] = channels(self.first[row + i]);
+                Vec3::new(r as f32, g as f32, b as f32) / 255.0
+            } else {
+                Vec3::ZERO
+            }
+        });
+        let mut counts = [0u32; LANES];
+        if (0..len).any(refined) {
+            shade_span_samples(
+                self.inner,
+                &self.offsets,
+                x0,
+                y,
+                width,
+                height,
+                len,
+                refined,
+                &mut sums,
+                &mut counts,
+                c,
+            );
+        }
+        for i in 0..len {
+            if refined(i) {
+                c.aa_samples += self.offsets.len() as u64;
+                c.aa_pixels += 1;
+                out[i] = sums[i] / (self.offsets.len() + 1) as f32;
+            } else {
+                out[i] = sums[i];
+            }
+            steps[i] = counts[i];
+        }
     }
 }
 

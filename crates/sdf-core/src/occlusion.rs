@@ -17,10 +17,12 @@
 //! applied to the ambient term only (the direct light has its shadow rays).
 
 use glam::Vec3;
+use wide::{CmpGt, CmpLt};
 
 use crate::counters::Counters;
 use crate::march::{march, Outcome};
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
+use crate::packet::{Vec3x8, F8, LANES};
 use crate::scene::Scene;
 use crate::sdf::Sdf;
 use crate::shading::{gamma_encode, PixelShader};
@@ -79,6 +81,14 @@ impl AmbientOcclusion {
     pub fn reach(&self) -> f32 {
         self.step * self.samples as f32
     }
+
+    /// Count one estimate in `c`: one point, [`Self::samples`] evaluations.
+    #[inline]
+    pub fn record(&self, c: &mut Counters) {
+        c.ao_points += 1;
+        c.ao_evals += u64::from(self.samples);
+        c.sdf_evals += u64::from(self.samples);
+    }
 }
 
 /// The unclamped occlusion sum `Σ (h_i - d(p + h_i n)) / 2^i` at `p` (unit normal `n`).
@@ -121,10 +131,59 @@ pub fn ambient_occlusion_counted<S: Sdf + ?Sized>(
     ao: &AmbientOcclusion,
     c: &mut Counters,
 ) -> f32 {
-    c.ao_points += 1;
-    c.ao_evals += u64::from(ao.samples);
-    c.sdf_evals += u64::from(ao.samples);
+    ao.record(c);
     ambient_occlusion(sdf, p, n, ao)
+}
+
+/// [`ambient_occlusion`] at eight points at once (unit normals `n`): each sample height is
+/// one [`Sdf::distance_x8`] for the eight points, and every lane repeats the scalar
+/// arithmetic in the same order (the shortfall skipped where it is not finite, the NaN and
+/// clamp rules), so lane `i` equals `ambient_occlusion(sdf, p[i], n[i], ao)` bit for bit
+/// when `distance_x8` equals `distance`. Not counted (see [`AmbientOcclusion::record`]).
+#[inline]
+#[must_use]
+pub fn ambient_occlusion_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    p: Vec3x8,
+    n: Vec3x8,
+    ao: &AmbientOcclusion,
+) -> F8 {
+    let mut sum = F8::ZERO;
+    let mut weight = 1.0_f32;
+    for i in 0..ao.samples {
+        let h = F8::splat(ao.step * (i + 1) as f32);
+        let d = sdf.distance_x8(p + n * h);
+        let shortfall = h - d;
+        sum = shortfall
+            .is_finite()
+            .blend(sum + shortfall * F8::splat(weight), sum);
+        weight *= 0.5;
+    }
+    let v = F8::ONE - F8::splat(ao.strength) * sum;
+    // `f32::clamp(0, 1)`, then NaN to 1.
+    let v = v.cmp_lt(F8::ZERO).blend(F8::ZERO, v);
+    let v = v.cmp_gt(F8::ONE).blend(F8::ONE, v);
+    v.is_nan().blend(F8::ONE, v)
+}
+
+/// The packet path's occlusion of a span's surface points: [`ambient_occlusion_x8`] at the
+/// lanes in `lit` (bit `i`), 1 elsewhere. The render path multiplies the ambient term by it
+/// and counts each lit lane with [`AmbientOcclusion::record`], as the plain path does.
+#[inline]
+#[must_use]
+pub fn span_occlusion<S: Sdf + ?Sized>(
+    sdf: &S,
+    points: &[Vec3; LANES],
+    normals: &[Vec3; LANES],
+    lit: u32,
+    ao: &AmbientOcclusion,
+) -> [f32; LANES] {
+    if lit == 0 {
+        return [1.0; LANES];
+    }
+    let v = ambient_occlusion_x8(sdf, Vec3x8::from_lanes(points), Vec3x8::from_lanes(normals), ao)
+        .to_array();
+    std::array::from_fn(|i| if lit & (1 << i) != 0 { v[i] } else { 1.0 })
 }
 
 /// The occlusion alone, as a grey image: white where open, black where closed, white sky.
@@ -167,6 +226,46 @@ impl<S: Sdf> PixelShader for AoView<'_, S> {
 mod tests {
     use super::*;
     use crate::primitives::{sd_box, sd_plane, sd_sphere};
+    use crate::scenes::OcclusionScene;
+
+    #[test]
+    fn packet_occlusion_equals_the_plain_estimate_in_every_lane() {
+        let scene = OcclusionScene;
+        let mut seed = 7u32;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32
+        };
+        for samples in [1, 5, 9] {
+            let ao = AmbientOcclusion {
+                samples,
+                ..OcclusionScene::AO
+            };
+            for _ in 0..500 {
+                let p: [Vec3; LANES] = std::array::from_fn(|_| {
+                    Vec3::new(6.0 * rnd() - 3.2, 2.0 * rnd() - 0.1, 5.5 * rnd() - 3.5)
+                });
+                let n: [Vec3; LANES] = std::array::from_fn(|_| {
+                    Vec3::new(rnd() - 0.5, rnd() - 0.2, rnd() - 0.5).normalize_or(Vec3::Y)
+                });
+                let got = span_occlusion(&scene, &p, &n, 0b1011_1111, &ao);
+                for i in 0..LANES {
+                    let want = if i == 6 {
+                        1.0
+                    } else {
+                        ambient_occlusion(&scene, p[i], n[i], &ao)
+                    };
+                    assert_eq!(got[i].to_bits(), want.to_bits(), "{} {}", p[i], n[i]);
+                }
+            }
+        }
+        // A field that is NaN somewhere: the lanes follow the scalar rules.
+        let nan = |_: Vec3| f32::NAN;
+        let v = ambient_occlusion_x8(&nan, Vec3x8::splat(Vec3::ZERO), Vec3x8::splat(Vec3::Y), &OcclusionScene::AO);
+        assert_eq!(v.to_array(), [1.0; LANES]);
+    }
 
     fn floor_and_wall(p: Vec3) -> f32 {
         // The floor y = 0 and a wall x = 0 (solid for x < 0): a concave corner along z.

@@ -341,7 +341,7 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
 
     /// The scene's layout when this shader marches less (and the settings allow it).
     #[inline]
-    fn layout(&self) -> Option<crate::accel::Layout> {
+    pub(crate) fn layout(&self) -> Option<crate::accel::Layout> {
         if self.march_less && !(self.scene.march.relaxation > 1.0) && !textbook() {
             self.scene.sdf.layout()
         } else {
@@ -357,6 +357,21 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
             Some(layout) => march_layout(&scene.sdf, &layout, ray, &scene.march),
             None => march(&scene.sdf, ray, &scene.march),
         }
+    }
+
+    /// [`Self::radiance`] of a ray whose primary march `r` (and the normal and material at
+    /// its end, where known) a packet path has done: for packet paths outside this module
+    /// (`antialias`'s sub-sample rays). Shadow rays are traced here, one by one.
+    #[inline]
+    pub(crate) fn radiance_marched(
+        &self,
+        ray: &Ray,
+        r: MarchResult,
+        normal: Option<Vec3>,
+        material: Option<u16>,
+        c: &mut Counters,
+    ) -> Vec3 {
+        self.radiance_from(ray, Some((r, normal, material)), Vis::Trace, c)
     }
 
     /// [`Self::radiance`], with the primary march (and the normal at its hit) already done

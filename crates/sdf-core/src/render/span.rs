@@ -75,6 +75,8 @@ impl<S: Sdf> SceneShader<'_, S> {
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
         let mut terms = [LightTerms::default(); LANES];
         let mut lit = 0u32;
+        // The ambient occlusion of the lit lanes, eight at once (`occlusion::span_occlusion`).
+        let mut occlusion = None;
         // Without reflections the light terms and shadows of the whole span are worked out
         // first: the terms in SIMD lanes where the model allows, every shadow ray of a light
         // in one packet march; the per-pixel pass below then replays them.
@@ -106,11 +108,18 @@ impl<S: Sdf> SceneShader<'_, S> {
             if self.plan.shadow_lights() > 0 {
                 self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
             }
+            if let Some(ao) = &self.plan.ambient_occlusion {
+                let sdf = &scene.sdf;
+                occlusion = Some(crate::occlusion::span_occlusion(
+                    sdf, &points, &lit_normals, lit, ao,
+                ));
+            }
         }
-        // With nothing after the direct light (no reflection, fog or ambient occlusion), a
-        // lit lane's colour is the replayed sum itself: `radiance_from` would return exactly
-        // it, so it is summed here with the same counts (`packets.rs` holds them equal).
-        let direct_only = replay && !self.plan.fog && self.plan.ambient_occlusion.is_none();
+        // With nothing after the direct light (no reflection or fog), a lit lane's colour is
+        // the replayed sum itself (its ambient term occluded by the packet AO): `radiance_from`
+        // would return exactly it, so it is summed here with the same counts (`packets.rs`
+        // and `part2_packets.rs` hold them equal).
+        let direct_only = replay && !self.plan.fog;
         let vignette = self.vignette_factors(x0, y, width, height, out.len());
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let r = results[i];
@@ -124,6 +133,10 @@ impl<S: Sdf> SceneShader<'_, S> {
                 c.sdf_evals += 1 + u64::from(scene.normals.evals());
                 let t = &terms[i];
                 let mut sum = t.ambient;
+                if let (Some(ao), Some(occ)) = (&self.plan.ambient_occlusion, &occlusion) {
+                    ao.record(c);
+                    sum *= occ[i];
+                }
                 let lights = t.light.iter().zip(&answers[i]).take(self.plan.lights);
                 for (l, (term, vis)) in lights.enumerate() {
                     if t.lit & (1 << l) != 0 {
