@@ -40,7 +40,9 @@ impl SampleX8 {
     pub fn union(self, other: SampleX8) -> SampleX8 {
         let nearer = other.distance.cmp_lt(self.distance);
         SampleX8 {
-            distance: nearer.blend(other.distance, self.distance),
+            // `minps(other, self)` is `other < self ? other : self`: the same bits as the
+            // blend (NaN and signed zeros included), one instruction.
+            distance: other.distance.fast_min(self.distance),
             material: nearer.blend(other.material, self.material),
         }
     }
@@ -301,5 +303,14 @@ mod tests {
         let a = SampleX8::new(F8::from([1.0, 2.0, 3.0, 0.0, 1.0, 1.0, 1.0, 1.0]), 1);
         let b = SampleX8::new(F8::from([1.0, 1.0, 4.0, -0.0, 1.0, 1.0, 1.0, 0.5]), 2);
         assert_eq!(a.union(b).materials(), [1, 2, 1, 1, 1, 1, 1, 2]);
+        // The distance is exactly `Sample::union`'s, signed zeros and NaN included.
+        let c = SampleX8::new(F8::from([f32::NAN, 1.0, -0.0, 0.0, 2.0, 2.0, 2.0, 2.0]), 3);
+        let d = SampleX8::new(F8::from([1.0, f32::NAN, 0.0, -0.0, 2.0, 2.0, 2.0, 2.0]), 4);
+        let (cd, cs, ds) = (c.union(d), c.distance.to_array(), d.distance.to_array());
+        for (i, got) in cd.distance.to_array().iter().enumerate() {
+            let want = crate::Sample::new(cs[i], 3).union(crate::Sample::new(ds[i], 4));
+            assert_eq!(got.to_bits(), want.distance.to_bits(), "lane {i}");
+            assert_eq!(cd.materials()[i], want.material, "lane {i}");
+        }
     }
 }

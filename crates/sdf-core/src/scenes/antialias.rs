@@ -185,7 +185,7 @@ impl Sdf for AntialiasScene {
 impl AntialiasScene {
     /// `sample` in SIMD lanes, the same operations in the same order (the fence's bars only
     /// where some lane is near the fence).
-    #[inline]
+    #[inline(always)]
     fn sample_x8(&self, p: Vec3x8) -> SampleX8 {
         let mut s = SampleX8::new(sd_plane_x8(p, 0.0), Self::FLOOR);
         let f = p - Vec3::new(0.0, 1.0, 2.5);

@@ -299,7 +299,7 @@ impl DomainScene {
 
     /// [`Self::distorted`] in SIMD lanes, bit-equal lane by lane: the bound everywhere, the
     /// raw distance (its `sin_cos` per lane) only where some lane is near the bound.
-    #[inline]
+    #[inline(always)]
     fn distorted_x8(&self, q: Vec3x8) -> F8 {
         let bound = match self.mode {
             DomainMode::Bend => {
@@ -338,7 +338,7 @@ impl DomainScene {
 
     /// `objects` in SIMD lanes, bit-equal lane by lane; the material ids only when `IDS`
     /// (infinite repetition's alternating colours are worked out per lane).
-    #[inline]
+    #[inline(always)]
     fn objects_x8<const IDS: bool>(&self, p: Vec3x8) -> SampleX8 {
         let margin = F8::splat(Self::BOUNDING_MARGIN);
         match self.mode {
@@ -429,7 +429,7 @@ impl DomainScene {
     }
 
     /// `sample` in SIMD lanes (the floor, then the mode's object).
-    #[inline]
+    #[inline(always)]
     fn sample_x8<const IDS: bool>(&self, p: Vec3x8) -> SampleX8 {
         SampleX8::new(sd_plane_x8(p, 0.0), Self::FLOOR).union(self.objects_x8::<IDS>(p))
     }

@@ -165,7 +165,7 @@ impl Sdf for OcclusionScene {
 
 impl OcclusionScene {
     /// `sample` in SIMD lanes, the same operations in the same order.
-    #[inline]
+    #[inline(always)]
     fn sample_x8(&self, p: Vec3x8) -> SampleX8 {
         let walls = (F8::splat(Self::BACK) - p.z).fast_min(p.x - F8::splat(Self::LEFT));
         let steps = sd_box_x8(p - Vec3::new(-2.4, 0.25, 0.3), Vec3::new(0.6, 0.25, 0.9))
