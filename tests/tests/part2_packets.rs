@@ -10,7 +10,7 @@
 
 use sdf_app::frame::pack;
 use sdf_app::{render_shader, Counters, Frame};
-use sdf_core::antialias::{adaptive_mask, AaMethod, Pattern, Refine, Supersample};
+use sdf_core::antialias::{adaptive_mask, adaptive_mask_into, AaMethod, Pattern, Refine, Supersample};
 use sdf_core::occlusion::AmbientOcclusion;
 use sdf_core::render::SceneShader;
 use sdf_core::scene::{Scene, Shadows};
@@ -121,6 +121,12 @@ fn supersampling_in_packets_equals_the_plain_loop() {
     let (first, _) = render_packets(&shader);
     let mask = adaptive_mask(&first.pixels, W, H, threshold);
     assert!(mask.iter().any(|&m| m), "some pixels are refined");
+    // The mask with each neighbour pair compared once is the same mask.
+    let mut fast = Vec::new();
+    for t in [threshold, 0.01, 0.3, 1.0] {
+        adaptive_mask_into(&first.pixels, W, H, t, &mut fast);
+        assert_eq!(fast, adaptive_mask(&first.pixels, W, H, t), "threshold {t}");
+    }
     let refine = Refine {
         inner: &shader,
         first: &first.pixels,

@@ -10,7 +10,7 @@ use clap::Parser;
 use sdf_app::{
     render_scene, render_shader, Chapter, CommonArgs, Counters, Frame, FrameContext, Key,
 };
-use sdf_core::antialias::{adaptive_mask, AaMethod, ConeShader, Refine, Supersample};
+use sdf_core::antialias::{adaptive_mask_into, AaMethod, ConeShader, Refine, Supersample};
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
 use sdf_core::scenes::AntialiasScene;
@@ -45,6 +45,27 @@ pub fn render_aa<S: Sdf>(
     method: AaMethod,
     show_mask: bool,
 ) -> Counters {
+    render_aa_with(frame, scene, method, show_mask, &mut AaBuffers::default())
+}
+
+/// What adaptive supersampling keeps between its passes (the first pass's pixels, the mask),
+/// reused from frame to frame.
+#[derive(Clone, Debug, Default)]
+pub struct AaBuffers {
+    /// The first pass, packed.
+    pub first: Vec<u32>,
+    /// The pixels to refine.
+    pub mask: Vec<bool>,
+}
+
+/// [`render_aa`] with the buffers of adaptive supersampling kept in `buffers`.
+pub fn render_aa_with<S: Sdf>(
+    frame: &mut Frame,
+    scene: &Scene<S>,
+    method: AaMethod,
+    show_mask: bool,
+    buffers: &mut AaBuffers,
+) -> Counters {
     let shader = SceneShader::new(scene);
     match method {
         AaMethod::None => render_shader(frame, &shader, false),
@@ -52,17 +73,19 @@ pub fn render_aa<S: Sdf>(
         AaMethod::Cone => render_shader(frame, &ConeShader::new(shader), false),
         AaMethod::Adaptive { pattern, threshold } => {
             let first_counters = render_shader(frame, &shader, false);
-            let mask = adaptive_mask(&frame.pixels, frame.width, frame.height, threshold);
-            let first = frame.pixels.clone();
+            let AaBuffers { first, mask } = buffers;
+            adaptive_mask_into(&frame.pixels, frame.width, frame.height, threshold, mask);
+            first.clear();
+            first.extend_from_slice(&frame.pixels);
             let refine = Refine {
                 inner: &shader,
-                first: &first,
-                mask: &mask,
+                first,
+                mask,
                 offsets: pattern.offsets(),
             };
             let c = first_counters.merge(render_shader(frame, &refine, false));
             if show_mask {
-                for (px, &m) in frame.pixels.iter_mut().zip(&mask) {
+                for (px, &m) in frame.pixels.iter_mut().zip(mask.iter()) {
                     if m {
                         *px = (*px >> 1 & 0x007F_7F7F) | 0x0080_0000;
                     }
@@ -85,6 +108,8 @@ pub struct Demo {
     pub show_mask: bool,
     /// The orbit.
     pub orbit: OrbitCamera,
+    /// Adaptive supersampling's buffers, kept from frame to frame.
+    pub buffers: AaBuffers,
 }
 
 impl Demo {
@@ -111,6 +136,7 @@ impl Demo {
             threshold: args.threshold,
             show_mask: args.show_mask,
             orbit: AntialiasScene::orbit(),
+            buffers: AaBuffers::default(),
         })
     }
 
@@ -144,7 +170,13 @@ impl Chapter for Demo {
             // The march is the same for every method: the heat map shows the centre rays.
             return render_scene(frame, &self.scene, true);
         }
-        render_aa(frame, &self.scene, self.method, self.show_mask)
+        render_aa_with(
+            frame,
+            &self.scene,
+            self.method,
+            self.show_mask,
+            &mut self.buffers,
+        )
     }
 
     fn key(&mut self, key: Key) -> Option<String> {

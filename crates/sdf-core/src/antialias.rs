@@ -448,6 +448,42 @@ pub fn adaptive_mask(pixels: &[u32], width: u32, height: u32, threshold: f32) ->
     mask
 }
 
+/// [`adaptive_mask`] into `mask` (resized to the frame; its allocation is kept from frame to
+/// frame), each pair of 4-neighbours compared once: [`differs`] is symmetric, so a pair that
+/// differs marks both of its pixels. The same mask as `adaptive_mask` with half the
+/// comparisons (a test holds them equal); under [`crate::accel::textbook`] it is
+/// `adaptive_mask` itself.
+pub fn adaptive_mask_into(
+    pixels: &[u32],
+    width: u32,
+    height: u32,
+    threshold: f32,
+    mask: &mut Vec<bool>,
+) {
+    if crate::accel::textbook() {
+        *mask = adaptive_mask(pixels, width, height, threshold);
+        return;
+    }
+    let (w, h) = (width as usize, height as usize);
+    let levels = (threshold.clamp(0.0, 1.0) * 255.0).round() as i32;
+    mask.clear();
+    mask.resize(w * h, false);
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            let p = pixels[i];
+            if x + 1 < w && p != pixels[i + 1] && differs(p, pixels[i + 1], levels) {
+                mask[i] = true;
+                mask[i + 1] = true;
+            }
+            if y + 1 < h && p != pixels[i + w] && differs(p, pixels[i + w], levels) {
+                mask[i] = true;
+                mask[i + w] = true;
+            }
+        }
+    }
+}
+
 /// The second pass of adaptive supersampling: pixels outside the mask keep their first-pass
 /// colour (no work); pixels in it average that centre sample with the pattern's samples.
 #[derive(Clone, Debug)]
@@ -834,6 +870,9 @@ mod tests {
             .map(|i| if i % w < 3 { 0 } else { 0x00FF_FFFF })
             .collect();
         let mask = adaptive_mask(&px, w, h, 0.1);
+        let mut fast = vec![true; 3];
+        adaptive_mask_into(&px, w, h, 0.1, &mut fast);
+        assert_eq!(fast, mask);
         for y in 0..h as usize {
             for x in 0..w as usize {
                 assert_eq!(mask[y * w as usize + x], x == 2 || x == 3, "({x}, {y})");
