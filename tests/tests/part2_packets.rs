@@ -10,7 +10,9 @@
 
 use sdf_app::frame::pack;
 use sdf_app::{render_shader, Counters, Frame};
-use sdf_core::antialias::{adaptive_mask, adaptive_mask_into, AaMethod, Pattern, Refine, Supersample};
+use sdf_core::antialias::{
+    adaptive_mask, adaptive_mask_into, AaMethod, Pattern, Refine, Supersample,
+};
 use sdf_core::occlusion::AmbientOcclusion;
 use sdf_core::render::SceneShader;
 use sdf_core::scene::{Scene, Shadows};

@@ -398,7 +398,17 @@ impl<T: SubpixelShader> PixelShader for Supersample<'_, T> {
         let len = out.len().min(LANES);
         let offsets = &self.offsets;
         shade_span_samples(
-            self.inner, offsets, x0, y, width, height, len, |_| true, &mut sums, &mut counts, c,
+            self.inner,
+            offsets,
+            x0,
+            y,
+            width,
+            height,
+            len,
+            |_| true,
+            &mut sums,
+            &mut counts,
+            c,
         );
         for i in 0..len {
             if offsets.len() > 1 {

@@ -181,8 +181,13 @@ pub fn span_occlusion<S: Sdf + ?Sized>(
     if lit == 0 {
         return [1.0; LANES];
     }
-    let v = ambient_occlusion_x8(sdf, Vec3x8::from_lanes(points), Vec3x8::from_lanes(normals), ao)
-        .to_array();
+    let v = ambient_occlusion_x8(
+        sdf,
+        Vec3x8::from_lanes(points),
+        Vec3x8::from_lanes(normals),
+        ao,
+    )
+    .to_array();
     std::array::from_fn(|i| if lit & (1 << i) != 0 { v[i] } else { 1.0 })
 }
 
@@ -263,7 +268,12 @@ mod tests {
         }
         // A field that is NaN somewhere: the lanes follow the scalar rules.
         let nan = |_: Vec3| f32::NAN;
-        let v = ambient_occlusion_x8(&nan, Vec3x8::splat(Vec3::ZERO), Vec3x8::splat(Vec3::Y), &OcclusionScene::AO);
+        let v = ambient_occlusion_x8(
+            &nan,
+            Vec3x8::splat(Vec3::ZERO),
+            Vec3x8::splat(Vec3::Y),
+            &OcclusionScene::AO,
+        );
         assert_eq!(v.to_array(), [1.0; LANES]);
     }
 

@@ -111,7 +111,11 @@ impl<S: Sdf> SceneShader<'_, S> {
             if let Some(ao) = &self.plan.ambient_occlusion {
                 let sdf = &scene.sdf;
                 occlusion = Some(crate::occlusion::span_occlusion(
-                    sdf, &points, &lit_normals, lit, ao,
+                    sdf,
+                    &points,
+                    &lit_normals,
+                    lit,
+                    ao,
                 ));
             }
         }

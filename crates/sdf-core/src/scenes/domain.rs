@@ -19,9 +19,9 @@ use crate::domain::{
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::packet::{
-    dom_bend_x8, dom_twist_x8, op_fold_tetra_x8, op_mirror_x8, op_polar_x8,
-    op_repeat_limited_x8, op_repeat_x8, repeat_cell_x8, sd_box_x8, sd_capped_cylinder_x8,
-    sd_capsule_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, SampleX8, Vec3x8, F8, LANES,
+    dom_bend_x8, dom_twist_x8, op_fold_tetra_x8, op_mirror_x8, op_polar_x8, op_repeat_limited_x8,
+    op_repeat_x8, repeat_cell_x8, sd_box_x8, sd_capped_cylinder_x8, sd_capsule_x8, sd_plane_x8,
+    sd_round_box_x8, sd_sphere_x8, SampleX8, Vec3x8, F8, LANES,
 };
 use crate::primitives::{
     sd_box, sd_capped_cylinder, sd_capsule, sd_plane, sd_round_box, sd_sphere,
@@ -322,9 +322,7 @@ impl DomainScene {
             return bound;
         }
         let raw = match self.mode {
-            DomainMode::Twist => {
-                sd_box_x8(dom_twist_x8(q, self.strength, near), Self::COLUMN_HALF)
-            }
+            DomainMode::Twist => sd_box_x8(dom_twist_x8(q, self.strength, near), Self::COLUMN_HALF),
             DomainMode::Bend => sd_box_x8(dom_bend_x8(q, self.strength, near), Self::PLANK_HALF),
             _ => bound,
         };
@@ -368,14 +366,14 @@ impl DomainScene {
                 if far.all() {
                     return bound;
                 }
-                let r =
-                    op_repeat_limited_x8(q, Vec3::new(1.2, 0.0, 1.2), Vec3::new(2.0, 0.0, 2.0));
+                let r = op_repeat_limited_x8(q, Vec3::new(1.2, 0.0, 1.2), Vec3::new(2.0, 0.0, 2.0));
                 let d = sd_round_box_x8(r, Vec3::new(0.2, 0.6, 0.2), 0.08);
                 bound.or_near(far, SampleX8::new(d, Self::OBJECT))
             }
             DomainMode::Mirror => {
                 let q = op_mirror_x8(p, BVec3::new(true, false, true));
-                let arm = sd_capsule_x8(q, Vec3::new(0.0, 0.3, 0.0), Vec3::new(1.3, 1.6, 0.7), 0.18);
+                let arm =
+                    sd_capsule_x8(q, Vec3::new(0.0, 0.3, 0.0), Vec3::new(1.3, 1.6, 0.7), 0.18);
                 let ball = sd_sphere_x8(q - Vec3::new(1.3, 1.6, 0.7), 0.4);
                 let foot = sd_sphere_x8(q - Vec3::new(1.5, 0.35, 1.5), 0.35);
                 SampleX8::new(arm, Self::OBJECT)

@@ -9,8 +9,7 @@ use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::occlusion::AmbientOcclusion;
 use crate::packet::{
-    sd_box_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8, SampleX8, Vec3x8, F8,
-    LANES,
+    sd_box_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8, SampleX8, Vec3x8, F8, LANES,
 };
 use crate::primitives::{sd_box, sd_plane, sd_round_box, sd_sphere, sd_torus};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
