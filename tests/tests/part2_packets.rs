@@ -8,6 +8,7 @@
 //! * Adaptive and full supersampling with the extra samples marched in packets against the
 //!   plain per-sample loop.
 
+use glam::Vec3;
 use sdf_app::frame::pack;
 use sdf_app::{render_shader, Counters, Frame};
 use sdf_core::antialias::{
@@ -15,7 +16,7 @@ use sdf_core::antialias::{
 };
 use sdf_core::occlusion::AmbientOcclusion;
 use sdf_core::render::SceneShader;
-use sdf_core::scene::{Scene, Shadows};
+use sdf_core::scene::{Fog, Scene, Shadows};
 use sdf_core::scenes::{AntialiasScene, DomainMode, DomainScene, OcclusionScene};
 use sdf_core::shading::PixelShader;
 use sdf_core::Sdf;
@@ -96,6 +97,21 @@ fn occlusion_packets_equal_the_plain_loop() {
             assert_packets_equal_plain(&scene, &format!("{ao:?} {shadows:?}"));
         }
     }
+}
+
+#[test]
+fn occlusion_with_fog_and_reflections_equals_the_plain_loop() {
+    // Lanes that do not take the span's direct sum estimate their AO the plain way.
+    let mut scene = OcclusionScene::scene(Some(OcclusionScene::AO));
+    scene.effects.fog = Some(Fog::Exponential {
+        density: 0.08,
+        colour: Vec3::new(0.6, 0.65, 0.7),
+    });
+    assert_packets_equal_plain(&scene, "AO with fog");
+    let mut scene = OcclusionScene::scene(Some(OcclusionScene::AO));
+    scene.materials[OcclusionScene::SPHERE as usize].reflectivity = 0.5;
+    scene.effects.reflections.bounces = 1;
+    assert_packets_equal_plain(&scene, "AO with a reflection");
 }
 
 #[test]

@@ -108,7 +108,8 @@ impl<S: Sdf> SceneShader<'_, S> {
             if self.plan.shadow_lights() > 0 {
                 self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
             }
-            if let Some(ao) = &self.plan.ambient_occlusion {
+            // (With fog the lanes take `radiance_from`, which estimates its own.)
+            if let (Some(ao), false) = (&self.plan.ambient_occlusion, self.plan.fog) {
                 let sdf = &scene.sdf;
                 occlusion = Some(crate::occlusion::span_occlusion(
                     sdf,
