@@ -7,9 +7,11 @@ use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::operators::{op_intersect, op_repeat};
+use crate::packet::{round_x8, sd_box_x8, sd_round_box_x8, Vec3x8, F8, LANES};
 use crate::primitives::{sd_box, sd_round_box, sd_sphere};
 use crate::scene::{Effects, Light, Material, Reflections, Scene, ShadingModel, Shadows};
-use crate::sdf::{Sample, Sdf};
+use crate::sdf::{MaterialId, Sample, Sdf};
+use wide::CmpLt;
 
 /// The mirror room at animation time `time` (the sphere wobbles).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -115,6 +117,69 @@ impl MirrorRoom {
     pub fn sphere_centre(&self) -> Vec3 {
         Vec3::new(0.0, 0.3 * (0.7 * self.time).sin(), 0.0)
     }
+
+    /// The divisor that keeps the wobbling sphere's distance a bound, `1 + AMP · FREQ · √3`.
+    #[inline]
+    fn lipschitz() -> f32 {
+        1.0 + Self::AMP * Self::FREQ * 3f32.sqrt()
+    }
+
+    /// [`Sdf::sample`] at eight points: distance and material (as `f32`) per lane, bit for
+    /// bit those of `sample`.
+    ///
+    /// The walls and the shell of cubes are the scalar formulas lane-wise. The wobbling
+    /// sphere is the costly part (three `sin`), and most evaluations happen near the walls,
+    /// far from it. Its distance is never below `(|q| - R - AMP) / lipschitz` *as computed
+    /// in f32* (the wobble is a product of `AMP` and three sines in `[-1, 1]`, and rounding
+    /// is monotonic), so where that bound is not below the walls' and cubes' distance the
+    /// union keeps theirs and the sphere need not be evaluated: the answer is the same bits.
+    /// The other lanes evaluate it with the same `f32::sin` as `sample`, lane by lane.
+    #[inline]
+    fn sample_x8(&self, p: Vec3x8) -> (F8, F8) {
+        let walls = -sd_box_x8(p, Self::HALF);
+        // `op_repeat(p, 1)`: `p - 1 · round(p / 1)` is `p - round(p)` exactly.
+        let cell = Vec3x8 {
+            x: p.x - round_x8(p.x),
+            y: p.y - round_x8(p.y),
+            z: p.z - round_x8(p.z),
+        };
+        let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
+        let near_walls = -sd_box_x8(p, Self::HALF - Vec3::splat(0.5));
+        let cubes = cubes.fast_max(near_walls);
+        let nearer = cubes.cmp_lt(walls);
+        let mut d = nearer.blend(cubes, walls);
+        let mut id = nearer.blend(
+            F8::splat(f32::from(Self::CUBE)),
+            F8::splat(f32::from(Self::WALL)),
+        );
+        let centre = self.sphere_centre();
+        let q = p - centre;
+        let lipschitz = F8::splat(Self::lipschitz());
+        let base = q.length() - F8::splat(Self::RADIUS);
+        let bound = (base - F8::splat(Self::AMP)) / lipschitz;
+        let near = bound.cmp_lt(d).move_mask() as u32;
+        if near != 0 {
+            let t = self.time;
+            let (phase_x, phase_y, phase_z) = (1.1 * t, 0.7 * t, 1.3 * t);
+            let (qx, qy, qz) = (q.x.to_array(), q.y.to_array(), q.z.to_array());
+            let b = base.to_array();
+            let mut sphere = [f32::MAX; LANES];
+            for (i, s) in sphere.iter_mut().enumerate() {
+                if near & (1 << i) != 0 {
+                    let wobble = Self::AMP
+                        * (Self::FREQ * qx[i] + phase_x).sin()
+                        * (Self::FREQ * qy[i] + phase_y).sin()
+                        * (Self::FREQ * qz[i] + phase_z).sin();
+                    *s = (b[i] + wobble) / Self::lipschitz();
+                }
+            }
+            let sphere = F8::from(sphere);
+            let nearer = sphere.cmp_lt(d);
+            d = nearer.blend(sphere, d);
+            id = nearer.blend(F8::splat(f32::from(Self::SPHERE)), id);
+        }
+        (d, id)
+    }
 }
 
 impl Sdf for MirrorRoom {
@@ -144,5 +209,38 @@ impl Sdf for MirrorRoom {
         Sample::new(walls, Self::WALL)
             .union(Sample::new(cubes, Self::CUBE))
             .union(Sample::new(sphere, Self::SPHERE))
+    }
+
+    const SIMD: bool = true;
+
+    #[inline]
+    fn distance_x8(&self, p: Vec3x8) -> F8 {
+        self.sample_x8(p).0
+    }
+
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; LANES] {
+        self.sample_x8(p).1.to_array().map(|x| x as MaterialId)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accel::Aabb;
+    use crate::packet::lane_mismatch;
+
+    #[test]
+    fn packet_form_equals_sample_bit_for_bit() {
+        for time in [0.0, 1.0, 2.7, 13.0] {
+            let room = MirrorRoom { time };
+            // The whole room, a little beyond its walls, and the sphere's neighbourhood.
+            let all = Aabb::new(-MirrorRoom::HALF - 0.5, MirrorRoom::HALF + 0.5);
+            assert_eq!(lane_mismatch(&room, all, 20_000), None, "room at {time}");
+            let r = MirrorRoom::RADIUS + 2.0 * MirrorRoom::AMP;
+            let c = room.sphere_centre();
+            let sphere = Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
+            assert_eq!(lane_mismatch(&room, sphere, 20_000), None, "sphere at {time}");
+        }
     }
 }
