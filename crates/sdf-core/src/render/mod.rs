@@ -22,6 +22,7 @@ use crate::sdf::Sdf;
 use crate::shading::PixelShader;
 use crate::shadows::{hard_shadow, shadow_origin, soft_shadow, soft_shadow_improved};
 
+mod reflect;
 mod span;
 
 /// The work a frame of a scene needs, derived once per frame.

@@ -135,6 +135,9 @@ impl<S: Sdf> SceneShader<'_, S> {
         // lit lane's colour is the replayed sum itself: `radiance_from` would return exactly
         // it, so it is summed here with the same counts (`packets.rs` holds them equal).
         let direct_only = replay && !self.plan.fog && self.plan.ambient_occlusion.is_none();
+        // With reflections, the span's reflection rays march in packets too (`reflect.rs`).
+        let reflected = (!replay && self.reflections_have_packet_form())
+            .then(|| self.radiance_x8(&rays, active, &results, normals, materials, c));
         let vignette = self.vignette_factors(x0, y, width, height, out.len());
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let r = results[i];
@@ -163,6 +166,8 @@ impl<S: Sdf> SceneShader<'_, S> {
                 // the sky along the ray (times a throughput of one), counted the same way.
                 c.primary(&r);
                 scene.effects.sky.colour(rays[i].dir)
+            } else if let Some(linear) = &reflected {
+                linear[i]
             } else {
                 let n = normals.map(|n| n[i]);
                 let vis = if replay && normals.is_some() {
@@ -232,7 +237,7 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// Whether [`Self::light_terms_x8`] can stand in for `light_terms` (Lambert and
     /// Blinn-Phong; Cook-Torrance stays per pixel).
     #[inline]
-    fn light_terms_have_packet_form(&self) -> bool {
+    pub(super) fn light_terms_have_packet_form(&self) -> bool {
         matches!(
             self.scene.effects.shading,
             ShadingModel::Lambert | ShadingModel::BlinnPhong
@@ -243,7 +248,7 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// Lambert and the Blinn-Phong half vector lane-wise, with the same operations in the same
     /// order (the highlight's `powf` per lane), so each lane's terms equal the scalar ones bit
     /// for bit. For plain (not procedural) materials.
-    fn light_terms_x8(
+    pub(super) fn light_terms_x8(
         &self,
         points: &[Vec3; LANES],
         normals: &[Vec3; LANES],
@@ -364,7 +369,7 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// Answer the shadow rays a span's shading asks for, one packet march per light, and
     /// count the rays as the scalar path would.
     #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
-    fn packet_shadows(
+    pub(super) fn packet_shadows(
         &self,
         points: &[Vec3; LANES],
         normals: &[Vec3; LANES],
