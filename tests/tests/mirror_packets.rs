@@ -71,6 +71,17 @@ fn mirror_room_packets_equal_the_plain_loop_bit_for_bit() {
 }
 
 #[test]
+fn mirror_room_packets_equal_the_plain_loop_on_a_short_step_budget() {
+    // Many rays of every kind run out of steps: the stream march's budget per lane.
+    for (steps, relative) in [(12, 0.0), (40, 1e-3)] {
+        let mut scene = MirrorRoom::scene(1.0, 2);
+        scene.march.max_steps = steps;
+        scene.march.relative_epsilon = relative;
+        assert_packets_equal_plain(&scene, &format!("{steps} steps, relative {relative}"));
+    }
+}
+
+#[test]
 fn mirror_room_with_fog_and_soft_shadows_equals_the_plain_loop() {
     use sdf_core::scene::{Fog, Shadows};
     let mut scene = MirrorRoom::scene(1.0, 2);
