@@ -240,7 +240,11 @@ mod tests {
             let r = MirrorRoom::RADIUS + 2.0 * MirrorRoom::AMP;
             let c = room.sphere_centre();
             let sphere = Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
-            assert_eq!(lane_mismatch(&room, sphere, 20_000), None, "sphere at {time}");
+            assert_eq!(
+                lane_mismatch(&room, sphere, 20_000),
+                None,
+                "sphere at {time}"
+            );
         }
     }
 }
