@@ -64,6 +64,7 @@ pub mod shading;
 pub mod shadows;
 pub mod terrain;
 pub mod volume;
+pub mod volume_x8;
 
 pub use camera::{Camera, CameraError, OrbitCamera};
 pub use counters::Counters;

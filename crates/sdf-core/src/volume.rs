@@ -35,6 +35,7 @@
 
 use glam::{Vec2, Vec3};
 
+use crate::accel::textbook;
 use crate::counters::Counters;
 use crate::march::Outcome;
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
@@ -43,7 +44,8 @@ use crate::ray::Ray;
 use crate::render::SceneShader;
 use crate::scene::Scene;
 use crate::sdf::Sdf;
-use crate::shading::PixelShader;
+use crate::packet::LANES;
+use crate::shading::{span_rays, PixelShader};
 
 /// Octaves of the clouds' fbm the light march samples: self-shadowing needs only the large
 /// shapes, and the light march is most of the cost.
@@ -446,14 +448,45 @@ impl<S: Sdf> PixelShader for VolumeShader<'_, S> {
         steps: &mut [u32],
         c: &mut Counters,
     ) {
-        if self.inner.scene.effects.volume.is_none() {
+        let scene = self.inner.scene;
+        let Some(volume) = &scene.effects.volume else {
             // No medium: the scene shader's own (packet) path.
             return self.inner.shade_span(x0, y, width, height, out, steps, c);
+        };
+        let n = out.len().min(LANES);
+        let (rays, active) = span_rays(&scene.camera, x0, y, width, height, n);
+        let suns: [Option<(Vec3, Vec3)>; LANES] = std::array::from_fn(|i| {
+            scene.lights.first().map(|l| {
+                let inc = l.incident(rays[i].origin);
+                (inc.dir, inc.radiance)
+            })
+        });
+        if textbook() || n == 0 || suns[..n].iter().any(|s| *s != suns[0]) {
+            // The plain way, pixel by pixel.
+            for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+                let before = c.primary_steps;
+                *o = self.shade(x0 + i as u32, y, width, height, c);
+                *s = (c.primary_steps - before) as u32;
+            }
+            return;
         }
-        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+        // The solids pixel by pixel, then the eight volume marches in lockstep
+        // (`Volume::integrate_x8`, equal to `integrate` lane by lane).
+        let mut solid = [Vec3::ZERO; LANES];
+        let mut t_max = [f32::INFINITY; LANES];
+        for i in 0..n {
             let before = c.primary_steps;
-            *o = self.shade(x0 + i as u32, y, width, height, c);
-            *s = (c.primary_steps - before) as u32;
+            (solid[i], t_max[i]) = self.solid(&rays[i], c);
+            steps[i] = (c.primary_steps - before) as u32;
+        }
+        let v = volume.integrate_x8(&rays, &t_max, active, suns[0], c);
+        for (i, o) in out.iter_mut().enumerate().take(n) {
+            let linear = v[i].radiance + v[i].transmittance * solid[i];
+            let uv01 = Vec2::new(
+                ((x0 + i as u32) as f32 + 0.5) / width as f32,
+                (y as f32 + 0.5) / height as f32,
+            );
+            *o = self.inner.display(linear, uv01);
         }
     }
 }

@@ -1,0 +1,378 @@
+//! The fast path of [`crate::volume`]: eight camera rays through the medium in lockstep, the
+//! density noise in SIMD lanes, and the light marches of the dense samples batched eight at
+//! a time.
+//!
+//! The plain definition is [`Volume::integrate`]; this module repeats its operations in the
+//! same order, so every lane's transmittance, radiance and step counts equal the plain march
+//! of that ray bit for bit (`tests/tests/volume_packets.rs`):
+//!
+//! - [`value_noise3_x8`] is [`value_noise3`] lane-wise: the floor by truncation and a
+//!   correction (exact for `|x| < 2²³`; a packet with a larger or non-finite coordinate takes
+//!   the scalar function lane by lane), the hash's wrapping products, the quintic fade and
+//!   the trilinear blend in the same order.
+//! - [`Volume::integrate_x8`] steps each lane by its own rule (adaptive jumps, the end of its
+//!   segment, its transmittance) and evaluates the eight midpoints' density in one packet.
+//! - The light march of a dense sample does not change the transmittance, only the light
+//!   it adds: `L += w · albedo · (ambient + sun · T_sun · phase)` with `w = T (1 − ΔT)` known
+//!   at the sample. So the dense samples are queued with their `w`, and their light-march
+//!   samples are evaluated eight at a time (full packets whatever the lanes do); each lane's
+//!   sums are then taken in the plain order.
+//!
+//! Under [`crate::accel::textbook`] the volume shader does not come here.
+
+use glam::Vec3;
+use wide::{u32x8, CmpGt, CmpLt};
+
+use crate::counters::Counters;
+use crate::packet::{Vec3x8, F8, LANES};
+use crate::procedural::value_noise3;
+use crate::ray::Ray;
+use crate::volume::{henyey_greenstein, ray_box, DensityField, Volume, VolumeSample, LIGHT_OCTAVES};
+
+/// The per-axis multipliers and mixing constants of `procedural::hash3`.
+const HASH_X: u32 = 0x8da6_b343;
+const HASH_Y: u32 = 0xd816_3841;
+const HASH_Z: u32 = 0xcb1a_b31f;
+const MIX_1: u32 = 0x2c1b_3c6d;
+const MIX_2: u32 = 0x297a_2d39;
+/// Offset between octaves of `procedural::fbm3`.
+const OCTAVE_SHIFT: Vec3 = Vec3::new(17.13, 31.71, 5.37);
+/// Coordinates below this magnitude are floored exactly by truncation (`2²³`: every float
+/// above it is an integer already, and it converts to `i32` exactly).
+const EXACT_FLOOR: f32 = 8_388_608.0;
+
+/// `a · k` with wrapping, lane-wise. SSE2 has no 32-bit low multiply (`wide` falls back to
+/// scalar products there): two widening products (`pmuludq`) and their low halves instead.
+#[inline(always)]
+fn mul_lo(a: u32x8, k: u32) -> u32x8 {
+    #[cfg(all(target_arch = "x86_64", not(target_feature = "sse4.1")))]
+    {
+        use wide::u32x4;
+        let halves: [u32x4; 2] = bytemuck::cast(a);
+        let kk = u32x4::splat(k);
+        let low = |h: u32x4| {
+            let w: [u32; 8] = bytemuck::cast(h.mul_widen(kk));
+            u32x4::from([w[0], w[2], w[4], w[6]])
+        };
+        bytemuck::cast([low(halves[0]), low(halves[1])])
+    }
+    #[cfg(not(all(target_arch = "x86_64", not(target_feature = "sse4.1"))))]
+    {
+        a * u32x8::splat(k)
+    }
+}
+
+/// `procedural::finish_hash` lane-wise: the mixing rounds, then the value in `[-1, 1)`.
+#[inline(always)]
+fn finish_hash_x8(mut h: u32x8) -> F8 {
+    h ^= h >> 15;
+    h = mul_lo(h, MIX_1);
+    h ^= h >> 12;
+    h = mul_lo(h, MIX_2);
+    h ^= h >> 15;
+    let top: wide::i32x8 = bytemuck::cast(h >> 8);
+    top.round_float() * F8::splat(2.0 / 16_777_216.0) - F8::ONE
+}
+
+/// The lattice cell of `x` (`floor`, as an integer and as a float) and the fraction, exact
+/// for `|x| < 2²³`.
+#[inline(always)]
+fn cell(x: F8) -> (u32x8, F8) {
+    let t = x.fast_trunc_int().round_float();
+    let fl = t.cmp_gt(x).blend(t - F8::ONE, t);
+    let i: u32x8 = bytemuck::cast(fl.fast_trunc_int());
+    // `x − floor(x)` is never −0 in the scalar form; `−0 − 0` would be, `+ 0` makes it +0.
+    (i, (x - fl) + F8::ZERO)
+}
+
+/// `noise::fade`'s value, lane-wise and in the same order.
+#[inline(always)]
+fn fade_x8(f: F8) -> F8 {
+    f * f * f * (f * (f * F8::splat(6.0) - F8::splat(15.0)) + F8::splat(10.0))
+}
+
+#[inline(always)]
+fn lerp_x8(a: F8, b: F8, t: F8) -> F8 {
+    a + (b - a) * t
+}
+
+/// [`value_noise3`] of eight points, equal to it lane by lane bit for bit.
+#[inline]
+#[must_use]
+pub fn value_noise3_x8(p: Vec3x8) -> F8 {
+    let big = p.x.abs().fast_max(p.y.abs()).fast_max(p.z.abs());
+    if !big.cmp_lt(F8::splat(EXACT_FLOOR)).all() {
+        // Far from the origin, or not finite: the scalar function, lane by lane.
+        let lanes = p.to_lanes();
+        return F8::from(std::array::from_fn::<f32, LANES, _>(|i| value_noise3(lanes[i])));
+    }
+    let (x, fx) = cell(p.x);
+    let (y, fy) = cell(p.y);
+    let (z, fz) = cell(p.z);
+    // (x + 1) · H = x · H + H (mod 2³²): one product per axis.
+    let hx0 = mul_lo(x, HASH_X);
+    let hx1 = hx0 + u32x8::splat(HASH_X);
+    let hy0 = mul_lo(y, HASH_Y);
+    let hy1 = hy0 + u32x8::splat(HASH_Y);
+    let hz0 = mul_lo(z, HASH_Z);
+    let hz1 = hz0 + u32x8::splat(HASH_Z);
+    let (u, v, w) = (fade_x8(fx), fade_x8(fy), fade_x8(fz));
+    let h = |a: u32x8, b: u32x8, c: u32x8| finish_hash_x8(a ^ b ^ c);
+    let x00 = lerp_x8(h(hx0, hy0, hz0), h(hx1, hy0, hz0), u);
+    let x10 = lerp_x8(h(hx0, hy1, hz0), h(hx1, hy1, hz0), u);
+    let x01 = lerp_x8(h(hx0, hy0, hz1), h(hx1, hy0, hz1), u);
+    let x11 = lerp_x8(h(hx0, hy1, hz1), h(hx1, hy1, hz1), u);
+    lerp_x8(lerp_x8(x00, x10, v), lerp_x8(x01, x11, v), w)
+}
+
+/// `procedural::fbm3` of eight points, equal to it lane by lane bit for bit.
+#[inline]
+#[must_use]
+pub fn fbm3_x8(p: Vec3x8, octaves: u32) -> F8 {
+    let mut q = p;
+    let mut a = 1.0_f32;
+    let mut sum = F8::ZERO;
+    let mut norm = 0.0_f32;
+    for _ in 0..octaves.max(1) {
+        sum += F8::splat(a) * value_noise3_x8(q);
+        norm += a;
+        a *= 0.5;
+        q = q * F8::splat(2.0) + OCTAVE_SHIFT;
+    }
+    sum / F8::splat(norm)
+}
+
+/// A dense sample waiting for its light march: its lane and weight `T (1 − ΔT)`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Dense {
+    lane: usize,
+    w: f32,
+}
+
+/// Most dense samples queued before their light is worked out.
+const QUEUE: usize = 64;
+
+/// Queued dense samples of a packet and the light-march samples being gathered for them.
+struct LightQueue {
+    dense: [Dense; QUEUE],
+    depth: [f32; QUEUE],
+    n: usize,
+    /// Light-march samples gathered: the dense sample they belong to, position and length.
+    job_of: [usize; LANES],
+    job_at: [Vec3; LANES],
+    job_dl: [f32; LANES],
+    jobs: usize,
+}
+
+impl Volume {
+    /// [`Volume::raw_octaves`] of eight points, equal to it lane by lane bit for bit.
+    #[inline]
+    #[must_use]
+    pub fn raw_octaves_x8(&self, p: Vec3x8, max_octaves: u32) -> F8 {
+        match self.field {
+            DensityField::Slab { .. } => {
+                let lanes = p.to_lanes();
+                F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                    self.raw_octaves(lanes[i], max_octaves)
+                }))
+            }
+            DensityField::Clouds {
+                frequency,
+                octaves,
+                coverage,
+                falloff,
+                offset,
+            } => {
+                let h = ((p.y - F8::splat(self.min.y)) / F8::splat(self.max.y - self.min.y))
+                    .fast_max(F8::ZERO)
+                    .fast_min(F8::ONE);
+                let shape = F8::splat(4.0) * h * (F8::ONE - h);
+                let q = p * F8::splat(frequency) + offset;
+                fbm3_x8(q, octaves.min(max_octaves)) + F8::splat(coverage)
+                    - F8::splat(falloff) * (F8::ONE - shape)
+            }
+        }
+    }
+
+    /// [`Volume::integrate`] of up to eight rays at once (lanes whose bit is set in
+    /// `active`), each up to its own `t_max`: equal to the plain march of each ray bit for
+    /// bit, with the same counts.
+    #[must_use]
+    pub fn integrate_x8(
+        &self,
+        rays: &[Ray; LANES],
+        t_max: &[f32; LANES],
+        active: u32,
+        sun: Option<(Vec3, Vec3)>,
+        c: &mut Counters,
+    ) -> [VolumeSample; LANES] {
+        let mut out = [VolumeSample {
+            transmittance: 1.0,
+            radiance: Vec3::ZERO,
+            steps: 0,
+        }; LANES];
+        let mut t = [0.0_f32; LANES];
+        let mut end = [0.0_f32; LANES];
+        let mut phase = [0.0_f32; LANES];
+        let mut live = 0u32;
+        for i in (0..LANES).filter(|i| active & (1 << i) != 0) {
+            let Some(span) = ray_box(&rays[i], self.min, self.max) else {
+                continue;
+            };
+            (t[i], end[i]) = (span.x, span.y.min(t_max[i]));
+            phase[i] = sun.map_or(0.0, |(l, _)| {
+                henyey_greenstein(rays[i].dir.dot(l), self.phase_g)
+            });
+            if t[i] < end[i] && self.max_steps > 0 {
+                live |= 1 << i;
+            }
+        }
+        let inv_l = 1.0 / self.lipschitz();
+        let mut queue = LightQueue {
+            dense: [Dense::default(); QUEUE],
+            depth: [0.0; QUEUE],
+            n: 0,
+            job_of: [0; LANES],
+            job_at: [Vec3::ZERO; LANES],
+            job_dl: [0.0; LANES],
+            jobs: 0,
+        };
+        let mut dt = [0.0_f32; LANES];
+        let mut pm = [Vec3::ZERO; LANES];
+        while live != 0 {
+            let first = live.trailing_zeros() as usize;
+            for i in 0..LANES {
+                let lane = if live & (1 << i) != 0 { i } else { first };
+                dt[i] = self.step.min(end[lane] - t[lane]);
+                pm[i] = rays[lane].at(t[lane] + 0.5 * dt[i]);
+            }
+            let raw = self.raw_octaves_x8(Vec3x8::from_lanes(&pm), u32::MAX).to_array();
+            let stepping = live;
+            for i in (0..LANES).filter(|i| stepping & (1 << i) != 0) {
+                let (dt, raw) = (dt[i], raw[i]);
+                out[i].steps += 1;
+                if raw > 0.0 {
+                    let rho = self.density_of(raw);
+                    let dtr = (-self.sigma * rho * dt).exp();
+                    if sun.is_some() {
+                        let w = out[i].transmittance * (1.0 - dtr);
+                        self.queue_dense(&mut queue, i, pm[i], w, sun, &phase, &mut out, c);
+                    } else {
+                        let o = &mut out[i];
+                        o.radiance += o.transmittance * (1.0 - dtr) * self.albedo * self.ambient;
+                    }
+                    let o = &mut out[i];
+                    o.transmittance *= dtr;
+                    if o.transmittance < self.min_transmittance {
+                        live &= !(1 << i);
+                        continue;
+                    }
+                    t[i] += dt;
+                } else if self.adaptive {
+                    t[i] += dt.max(0.5 * dt - raw * inv_l);
+                } else {
+                    t[i] += dt;
+                }
+                if !(t[i] < end[i] && out[i].steps < self.max_steps) {
+                    live &= !(1 << i);
+                }
+            }
+        }
+        self.flush(&mut queue, sun, &phase, &mut out);
+        for o in &out {
+            c.volume_steps += u64::from(o.steps);
+        }
+        out
+    }
+
+    /// Queue the dense sample of lane `lane` at `p` (weight `w`) and its light-march samples;
+    /// a full queue is worked out first.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn queue_dense(
+        &self,
+        q: &mut LightQueue,
+        lane: usize,
+        p: Vec3,
+        w: f32,
+        sun: Option<(Vec3, Vec3)>,
+        phase: &[f32; LANES],
+        out: &mut [VolumeSample; LANES],
+        c: &mut Counters,
+    ) {
+        if q.n == QUEUE {
+            self.flush(q, sun, phase, out);
+        }
+        let s = q.n;
+        q.dense[s] = Dense { lane, w };
+        q.depth[s] = 0.0;
+        q.n += 1;
+        let Some((l, _)) = sun else { return };
+        if !self.light_march {
+            return;
+        }
+        // `sun_transmittance`'s loop, with the density samples gathered instead of taken.
+        let exit = ray_box(&Ray { origin: p, dir: l }, self.min, self.max).map_or(0.0, |t| t.y);
+        let mut t = 0.0;
+        for _ in 0..self.light_steps {
+            if t >= exit {
+                break;
+            }
+            let dl = self.light_step.min(exit - t);
+            q.job_of[q.jobs] = s;
+            q.job_at[q.jobs] = p + l * (t + 0.5 * dl);
+            q.job_dl[q.jobs] = dl;
+            q.jobs += 1;
+            if q.jobs == LANES {
+                self.run_jobs(q);
+            }
+            c.volume_light_steps += 1;
+            t += dl;
+        }
+    }
+
+    /// Evaluate the gathered light-march samples in one packet and add each one's optical
+    /// depth to its dense sample, in the order they were gathered.
+    #[inline]
+    fn run_jobs(&self, q: &mut LightQueue) {
+        if q.jobs == 0 {
+            return;
+        }
+        let n = q.jobs;
+        let at: [Vec3; LANES] = std::array::from_fn(|i| q.job_at[i.min(n - 1)]);
+        let raw = self
+            .raw_octaves_x8(Vec3x8::from_lanes(&at), LIGHT_OCTAVES)
+            .to_array();
+        for j in 0..n {
+            q.depth[q.job_of[j]] += self.density_of(raw[j]) * q.job_dl[j];
+        }
+        q.jobs = 0;
+    }
+
+    /// Work out the light of every queued dense sample and add it to its lane, in order.
+    fn flush(
+        &self,
+        q: &mut LightQueue,
+        sun: Option<(Vec3, Vec3)>,
+        phase: &[f32; LANES],
+        out: &mut [VolumeSample; LANES],
+    ) {
+        self.run_jobs(q);
+        let Some((_, radiance)) = sun else {
+            q.n = 0;
+            return;
+        };
+        for s in 0..q.n {
+            let d = q.dense[s];
+            let ts = if self.light_march {
+                (-self.sigma * q.depth[s]).exp()
+            } else {
+                1.0
+            };
+            let mut light = self.ambient;
+            light += radiance * (ts * phase[d.lane]);
+            out[d.lane].radiance += d.w * self.albedo * light;
+        }
+        q.n = 0;
+    }
+}

@@ -1,0 +1,199 @@
+//! The volume's fast path (`sdf_core::volume_x8`) draws what the plain march draws, bit for
+//! bit: the density noise in SIMD lanes against `value_noise3` / `fbm3` / `Volume::raw`, the
+//! lockstep march of eight rays against `Volume::integrate` ray by ray (every setting the
+//! chapter's keys reach), and chapter 12's frames against the pixel-by-pixel shader.
+
+use glam::Vec3;
+use proptest::prelude::*;
+use sdf_app::frame::pack;
+use sdf_app::{render_shader, Counters, Frame};
+use sdf_core::packet::{Vec3x8, LANES};
+use sdf_core::procedural::{fbm3, value_noise3};
+use sdf_core::scenes::CloudsScene;
+use sdf_core::shading::PixelShader;
+use sdf_core::volume::{DensityField, Volume, VolumeShader};
+use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8};
+use sdf_core::Ray;
+
+fn same(a: f32, b: f32) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+fn lanes(points: [Vec3; LANES]) -> Vec3x8 {
+    Vec3x8::from_lanes(&points)
+}
+
+#[test]
+fn noise_packets_equal_the_scalar_noise_at_awkward_points() {
+    // Lattice points, signed zeros, cell edges, far away (the scalar fallback) and NaN.
+    let awkward = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        -0.5,
+        1e-30,
+        -1e-30,
+        0.999_999_94,
+        -0.999_999_94,
+        8_388_607.5,
+        -8_388_607.5,
+        8_388_608.0,
+        3e9,
+        -3e9,
+        f32::NAN,
+    ];
+    for (k, &a) in awkward.iter().enumerate() {
+        let pts: [Vec3; LANES] = std::array::from_fn(|i| {
+            let b = awkward[(k + i) % awkward.len()];
+            Vec3::new(a, b, -b + i as f32)
+        });
+        let v = value_noise3_x8(lanes(pts)).to_array();
+        for i in 0..LANES {
+            assert!(same(v[i], value_noise3(pts[i])), "{:?}: {} vs {}", pts[i], v[i], value_noise3(pts[i]));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #[test]
+    fn noise_and_fbm_packets_equal_the_scalar_ones(
+        xs in prop::array::uniform8(-300.0f32..300.0),
+        ys in prop::array::uniform8(-300.0f32..300.0),
+        zs in prop::array::uniform8(-300.0f32..300.0),
+        octaves in 1u32..8,
+    ) {
+        let pts: [Vec3; LANES] = std::array::from_fn(|i| Vec3::new(xs[i], ys[i], zs[i]));
+        let n = value_noise3_x8(lanes(pts)).to_array();
+        let f = fbm3_x8(lanes(pts), octaves).to_array();
+        for i in 0..LANES {
+            prop_assert!(same(n[i], value_noise3(pts[i])));
+            prop_assert!(same(f[i], fbm3(pts[i], octaves)));
+        }
+    }
+
+    #[test]
+    fn raw_packets_equal_the_scalar_field(
+        xs in prop::array::uniform8(-20.0f32..20.0),
+        ys in prop::array::uniform8(0.0f32..6.0),
+        zs in prop::array::uniform8(-10.0f32..30.0),
+        time in 0.0f32..100.0,
+        light in any::<bool>(),
+    ) {
+        let v = CloudsScene::volume(time);
+        let cut = if light { sdf_core::volume::LIGHT_OCTAVES } else { u32::MAX };
+        let pts: [Vec3; LANES] = std::array::from_fn(|i| Vec3::new(xs[i], ys[i], zs[i]));
+        let r = v.raw_octaves_x8(lanes(pts), cut).to_array();
+        for i in 0..LANES {
+            prop_assert!(same(r[i], v.raw_octaves(pts[i], cut)));
+        }
+    }
+}
+
+/// Every setting chapter 12's flags and keys reach, and a slab.
+fn volumes() -> Vec<Volume> {
+    let base = CloudsScene::volume(1.5);
+    let mut v = vec![base];
+    for adaptive in [false, true] {
+        for light_march in [false, true] {
+            for (step, density) in [(0.05, 2.0), (0.2, 8.0), (0.6, 0.5)] {
+                v.push(Volume {
+                    adaptive,
+                    light_march,
+                    step,
+                    density,
+                    ..base
+                });
+            }
+        }
+    }
+    v.push(Volume {
+        light_steps: 20,
+        light_step: 0.07,
+        min_transmittance: 0.0,
+        max_steps: 500,
+        ..base
+    });
+    v.push(Volume {
+        field: DensityField::Slab {
+            bottom: 2.8,
+            top: 3.6,
+        },
+        ..base
+    });
+    v
+}
+
+#[test]
+fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
+    let cam = CloudsScene::orbit().camera().unwrap();
+    let suns = [
+        None,
+        Some((Vec3::new(0.45, 0.55, 0.7).normalize(), Vec3::new(2.6, 2.4, 2.1))),
+    ];
+    let mut packets = 0;
+    for v in volumes() {
+        v.validate().unwrap();
+        for sun in suns {
+            for k in 0..40 {
+                // Eight neighbouring pixels, some rays stopped early by a solid, one lane off.
+                let rays: [Ray; LANES] = std::array::from_fn(|i| {
+                    cam.ray_for_pixel((k * 37 + i as u32 * 3) % 320, (k * 11) % 180, 320, 180)
+                });
+                let t_max: [f32; LANES] =
+                    std::array::from_fn(|i| if (i + k as usize) % 3 == 0 { 9.0 + i as f32 } else { f32::INFINITY });
+                let active = if k % 5 == 0 { 0b1011_1111 } else { 0xff };
+                let (mut cp, mut cs) = (Counters::default(), Counters::default());
+                let got = v.integrate_x8(&rays, &t_max, active, sun, &mut cp);
+                for i in 0..LANES {
+                    if active & (1 << i) == 0 {
+                        continue;
+                    }
+                    let want = v.integrate(&rays[i], t_max[i], sun, &mut cs);
+                    assert!(
+                        same(got[i].transmittance, want.transmittance)
+                            && got[i].steps == want.steps
+                            && (0..3).all(|c| same(got[i].radiance[c], want.radiance[c])),
+                        "{v:?} sun {sun:?} packet {k} lane {i}: {:?} vs {want:?}",
+                        got[i]
+                    );
+                }
+                assert_eq!(cp, cs, "{v:?} packet {k}");
+                packets += 1;
+            }
+        }
+    }
+    assert!(packets > 500);
+}
+
+#[test]
+fn chapter_12_frames_equal_the_pixel_by_pixel_shader() {
+    const W: u32 = 160;
+    const H: u32 = 90;
+    for v in [
+        Some(CloudsScene::volume(0.0)),
+        Some(Volume {
+            adaptive: false,
+            light_march: false,
+            ..CloudsScene::volume(3.0)
+        }),
+        None,
+    ] {
+        let scene = CloudsScene::scene(v);
+        let shader = VolumeShader::new(&scene);
+        let mut plain = Frame::new(W, H);
+        let mut pc = Counters::default();
+        for y in 0..H {
+            for x in 0..W {
+                let colour = shader.shade(x, y, W, H, &mut pc);
+                plain.pixels[(y * W + x) as usize] = pack(colour, &mut pc);
+            }
+        }
+        let mut fast = Frame::new(W, H);
+        let fc = render_shader(&mut fast, &shader, false);
+        assert_eq!(fast, plain, "{v:?}");
+        assert_eq!(fc, pc, "{v:?}");
+    }
+}
