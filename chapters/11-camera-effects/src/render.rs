@@ -5,7 +5,8 @@ use rayon::prelude::*;
 use sdf_app::frame::pack;
 use sdf_app::{render_scene, Counters, Frame};
 use sdf_core::bloom::BloomBuffers;
-use sdf_core::camera_effects::pixel_radiance;
+use sdf_core::camera_effects::span_radiance;
+use sdf_core::packet::LANES;
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
 use sdf_core::shading::heat_colour;
@@ -49,12 +50,21 @@ pub fn render_effects<S: Sdf>(
         .enumerate()
         .map(|(y, (px_row, hdr_row))| {
             let mut c = Counters::default();
-            for (x, (px, out)) in px_row.iter_mut().zip(hdr_row.iter_mut()).enumerate() {
-                let before = c.primary_steps;
-                *out = pixel_radiance(&shader, dof, x as u32, y as u32, w, h, &mut c);
+            // Eight pixels at a time: each lens ray of the eight marches as one packet
+            // (`span_radiance`, equal to `pixel_radiance` pixel by pixel).
+            let mut steps = [0u32; LANES];
+            for (k, (px, out)) in px_row
+                .chunks_mut(LANES)
+                .zip(hdr_row.chunks_mut(LANES))
+                .enumerate()
+            {
+                let x0 = (k * LANES) as u32;
+                let s = &mut steps[..out.len()];
+                span_radiance(&shader, dof, x0, y as u32, w, h, out, s, &mut c);
                 if heat_map {
-                    let f = (c.primary_steps - before) as f32 / budget;
-                    *px = pack(heat_colour(f), &mut c);
+                    for (p, &n) in px.iter_mut().zip(s.iter()) {
+                        *p = pack(heat_colour(n as f32 / budget), &mut c);
+                    }
                 }
             }
             c

@@ -21,7 +21,9 @@
 use glam::{Vec2, Vec3};
 
 use crate::camera::Camera;
+use crate::packet::LANES;
 use crate::ray::Ray;
+use crate::render::SceneShader;
 
 /// The golden angle `π (3 − √5)` in radians (about 137.5°).
 pub const GOLDEN_ANGLE: f32 = 2.399_963_3;
@@ -158,7 +160,7 @@ pub fn circle_of_confusion(aperture: f32, focus: f32, z: f32, zoom: f32) -> f32 
 /// first is counted in `c.dof_samples`.
 #[inline]
 pub fn pixel_radiance<S: crate::Sdf>(
-    shader: &crate::render::SceneShader<'_, S>,
+    shader: &SceneShader<'_, S>,
     dof: Option<&DepthOfField>,
     x: u32,
     y: u32,
@@ -178,6 +180,59 @@ pub fn pixel_radiance<S: crate::Sdf>(
             sum / n as f32
         }
         _ => shader.radiance(&camera.ray_for_pixel(x, y, width, height), c),
+    }
+}
+
+/// [`pixel_radiance`] of the pixels `x0 .. x0 + out.len()` (at most [`LANES`]) of row `y`
+/// into `out`, and each pixel's primary steps over all its lens rays into `steps`: ray `i`
+/// of the eight pixels marches as one packet ([`SceneShader::radiance_x8`]), and each pixel
+/// sums its rays in the plain order, so `out` equals `pixel_radiance` bit for bit, with the
+/// same counts. Under [`crate::accel::textbook`] the packets are ray by ray.
+#[allow(clippy::too_many_arguments)]
+pub fn span_radiance<S: crate::Sdf>(
+    shader: &SceneShader<'_, S>,
+    dof: Option<&DepthOfField>,
+    x0: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    out: &mut [Vec3],
+    steps: &mut [u32],
+    c: &mut crate::Counters,
+) {
+    let camera = shader.camera();
+    let len = out.len().min(LANES);
+    let rays_per_pixel = dof.map_or(1, DepthOfField::rays_per_pixel);
+    let mut sum = [Vec3::ZERO; LANES];
+    let mut total = [0u32; LANES];
+    for i in 0..rays_per_pixel {
+        let rays: [Ray; LANES] = std::array::from_fn(|k| {
+            let x = x0 + k.min(len.max(1) - 1) as u32;
+            match dof {
+                Some(d) if rays_per_pixel > 1 => lens_ray(camera, d, x, y, width, height, i),
+                _ => camera.ray_for_pixel(x, y, width, height),
+            }
+        });
+        let (linear, s) = shader.radiance_x8(&rays, len, c);
+        for k in 0..len {
+            if rays_per_pixel == 1 {
+                sum[k] = linear[k]; // the pinhole ray's radiance as it is
+            } else {
+                sum[k] += linear[k];
+            }
+            total[k] += s[k];
+        }
+    }
+    if rays_per_pixel > 1 {
+        c.dof_samples += u64::from(rays_per_pixel - 1) * len as u64;
+    }
+    for (k, (o, st)) in out.iter_mut().zip(steps.iter_mut()).enumerate().take(len) {
+        *o = if rays_per_pixel > 1 {
+            sum[k] / rays_per_pixel as f32
+        } else {
+            sum[k]
+        };
+        *st = total[k];
     }
 }
 
