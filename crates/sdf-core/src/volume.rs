@@ -470,14 +470,32 @@ impl<S: Sdf> PixelShader for VolumeShader<'_, S> {
             }
             return;
         }
-        // The solids pixel by pixel, then the eight volume marches in lockstep
+        // The solids (as one packet where the first hit's light is all `radiance` adds: no
+        // reflections, no fog), then the eight volume marches in lockstep
         // (`Volume::integrate_x8`, equal to `integrate` lane by lane).
         let mut solid = [Vec3::ZERO; LANES];
         let mut t_max = [f32::INFINITY; LANES];
-        for i in 0..n {
-            let before = c.primary_steps;
-            (solid[i], t_max[i]) = self.solid(&rays[i], c);
-            steps[i] = (c.primary_steps - before) as u32;
+        let plan = &self.inner.plan;
+        let packet = (plan.bounces == 0 && !plan.fog)
+            .then(|| self.inner.radiance_results_x8(&rays, n, c))
+            .flatten();
+        if let Some((linear, results)) = packet {
+            for i in 0..n {
+                let r = &results[i];
+                solid[i] = linear[i];
+                t_max[i] = match r.outcome {
+                    Outcome::Hit | Outcome::Inside | Outcome::Invalid => r.t,
+                    Outcome::StepLimit if r.distance.abs() <= 0.01 * r.t.max(1.0) => r.t,
+                    Outcome::Miss | Outcome::StepLimit => f32::INFINITY,
+                };
+                steps[i] = r.steps;
+            }
+        } else {
+            for i in 0..n {
+                let before = c.primary_steps;
+                (solid[i], t_max[i]) = self.solid(&rays[i], c);
+                steps[i] = (c.primary_steps - before) as u32;
+            }
         }
         let v = volume.integrate_x8(&rays, &t_max, active, suns[0], c);
         for (i, o) in out.iter_mut().enumerate().take(n) {

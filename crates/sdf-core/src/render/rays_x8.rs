@@ -13,7 +13,7 @@ use glam::Vec3;
 use super::{LightTerms, SceneShader, Vis};
 use crate::accel::{march_layout_x8, textbook};
 use crate::counters::Counters;
-use crate::march::Outcome;
+use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{march_x8, normal_x8, Vec3x8, LANES};
 use crate::ray::Ray;
@@ -31,19 +31,35 @@ impl<S: Sdf> SceneShader<'_, S> {
         n: usize,
         c: &mut Counters,
     ) -> ([Vec3; LANES], [u32; LANES]) {
-        let scene = self.scene;
         let n = n.min(LANES);
+        if let Some((linear, results)) = self.radiance_results_x8(rays, n, c) {
+            return (linear, std::array::from_fn(|i| if i < n { results[i].steps } else { 0 }));
+        }
+        // No packet form: ray by ray, the plain way.
         let mut linear = [Vec3::ZERO; LANES];
         let mut steps = [0u32; LANES];
-        if !S::SIMD || scene.march.relaxation > 1.0 || textbook() || n == 0 {
-            // No packet form: ray by ray, the plain way.
-            for i in 0..n {
-                let before = c.primary_steps;
-                linear[i] = self.radiance(&rays[i], c);
-                steps[i] = (c.primary_steps - before) as u32;
-            }
-            return (linear, steps);
+        for i in 0..n {
+            let before = c.primary_steps;
+            linear[i] = self.radiance(&rays[i], c);
+            steps[i] = (c.primary_steps - before) as u32;
         }
+        (linear, steps)
+    }
+
+    /// [`Self::radiance_x8`]'s packet path, with each ray's primary march; `None` (and no
+    /// work done) where the scene has no packet form or the fast paths are off.
+    pub(crate) fn radiance_results_x8(
+        &self,
+        rays: &[Ray; LANES],
+        n: usize,
+        c: &mut Counters,
+    ) -> Option<([Vec3; LANES], [MarchResult; LANES])> {
+        let scene = self.scene;
+        let n = n.min(LANES);
+        if !S::SIMD || scene.march.relaxation > 1.0 || textbook() || n == 0 {
+            return None;
+        }
+        let mut linear = [Vec3::ZERO; LANES];
         // Lanes past `n` repeat the last ray (and are masked off).
         let rays: [Ray; LANES] = std::array::from_fn(|i| rays[i.min(n - 1)]);
         let active = (1u32 << n) - 1;
@@ -126,8 +142,7 @@ impl<S: Sdf> SceneShader<'_, S> {
                 };
                 self.radiance_from(&rays[i], Some((r, nn, id)), vis, c)
             };
-            steps[i] = r.steps;
         }
-        (linear, steps)
+        Some((linear, results))
     }
 }
