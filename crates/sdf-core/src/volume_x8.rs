@@ -96,19 +96,11 @@ fn lerp_x8(a: F8, b: F8, t: F8) -> F8 {
     a + (b - a) * t
 }
 
-/// [`value_noise3`] of eight points, equal to it lane by lane bit for bit.
-#[inline]
-#[must_use]
-pub fn value_noise3_x8(p: Vec3x8) -> F8 {
-    let big = p.x.abs().fast_max(p.y.abs()).fast_max(p.z.abs());
-    if !big.cmp_lt(F8::splat(EXACT_FLOOR)).all() {
-        // Far from the origin, or not finite: the scalar function, lane by lane.
-        let lanes = p.to_lanes();
-        return F8::from(std::array::from_fn::<f32, LANES, _>(|i| value_noise3(lanes[i])));
-    }
-    let (x, fx) = cell(p.x);
-    let (y, fy) = cell(p.y);
-    let (z, fz) = cell(p.z);
+/// The hashed values at the eight corners of each lane's lattice cell, in the order
+/// `value_noise3` blends them: `(x0,y0,z0), (x1,y0,z0), (x0,y1,z0), (x1,y1,z0)`, then the
+/// same at `z1`.
+#[inline(always)]
+fn corners_x8(x: u32x8, y: u32x8, z: u32x8) -> [F8; 8] {
     // (x + 1) · H = x · H + H (mod 2³²): one product per axis.
     let hx0 = mul_lo(x, HASH_X);
     let hx1 = hx0 + u32x8::splat(HASH_X);
@@ -116,30 +108,125 @@ pub fn value_noise3_x8(p: Vec3x8) -> F8 {
     let hy1 = hy0 + u32x8::splat(HASH_Y);
     let hz0 = mul_lo(z, HASH_Z);
     let hz1 = hz0 + u32x8::splat(HASH_Z);
-    let (u, v, w) = (fade_x8(fx), fade_x8(fy), fade_x8(fz));
     let h = |a: u32x8, b: u32x8, c: u32x8| finish_hash_x8(a ^ b ^ c);
-    let x00 = lerp_x8(h(hx0, hy0, hz0), h(hx1, hy0, hz0), u);
-    let x10 = lerp_x8(h(hx0, hy1, hz0), h(hx1, hy1, hz0), u);
-    let x01 = lerp_x8(h(hx0, hy0, hz1), h(hx1, hy0, hz1), u);
-    let x11 = lerp_x8(h(hx0, hy1, hz1), h(hx1, hy1, hz1), u);
+    [
+        h(hx0, hy0, hz0),
+        h(hx1, hy0, hz0),
+        h(hx0, hy1, hz0),
+        h(hx1, hy1, hz0),
+        h(hx0, hy0, hz1),
+        h(hx1, hy0, hz1),
+        h(hx0, hy1, hz1),
+        h(hx1, hy1, hz1),
+    ]
+}
+
+/// The trilinear blend of the corners with the faded fractions, as `value_noise3` does it.
+#[inline(always)]
+fn blend_x8(k: &[F8; 8], fx: F8, fy: F8, fz: F8) -> F8 {
+    let (u, v, w) = (fade_x8(fx), fade_x8(fy), fade_x8(fz));
+    let x00 = lerp_x8(k[0], k[1], u);
+    let x10 = lerp_x8(k[2], k[3], u);
+    let x01 = lerp_x8(k[4], k[5], u);
+    let x11 = lerp_x8(k[6], k[7], u);
     lerp_x8(lerp_x8(x00, x10, v), lerp_x8(x01, x11, v), w)
+}
+
+/// Whether every lane of `p` is floored exactly by [`cell`].
+#[inline(always)]
+fn exact_cells(p: Vec3x8) -> bool {
+    let big = p.x.abs().fast_max(p.y.abs()).fast_max(p.z.abs());
+    big.cmp_lt(F8::splat(EXACT_FLOOR)).all()
+}
+
+/// The scalar function lane by lane (far from the origin, or not finite).
+#[cold]
+fn value_noise3_lanes(p: Vec3x8) -> F8 {
+    let lanes = p.to_lanes();
+    F8::from(std::array::from_fn::<f32, LANES, _>(|i| value_noise3(lanes[i])))
+}
+
+/// [`value_noise3`] of eight points, equal to it lane by lane bit for bit.
+#[inline]
+#[must_use]
+pub fn value_noise3_x8(p: Vec3x8) -> F8 {
+    if !exact_cells(p) {
+        return value_noise3_lanes(p);
+    }
+    let (x, fx) = cell(p.x);
+    let (y, fy) = cell(p.y);
+    let (z, fz) = cell(p.z);
+    blend_x8(&corners_x8(x, y, z), fx, fy, fz)
+}
+
+/// The corner values of the cells eight lanes were last in, per octave: a packet whose lanes
+/// are all still in the same cells reuses them instead of hashing again (the values are
+/// functions of the cells, so the noise is the same bit for bit).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CornerCache {
+    octaves: [Option<(u32x8, u32x8, u32x8, [F8; 8])>; 8],
+}
+
+/// [`value_noise3_x8`] through `slot` of a [`CornerCache`].
+#[inline]
+fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<(u32x8, u32x8, u32x8, [F8; 8])>) -> F8 {
+    if !exact_cells(p) {
+        *slot = None;
+        return value_noise3_lanes(p);
+    }
+    let (x, fx) = cell(p.x);
+    let (y, fy) = cell(p.y);
+    let (z, fz) = cell(p.z);
+    match slot {
+        Some((cx, cy, cz, k)) if (cx.cmp_eq(x) & cy.cmp_eq(y) & cz.cmp_eq(z)).all() => {
+            blend_x8(k, fx, fy, fz)
+        }
+        _ => {
+            let k = corners_x8(x, y, z);
+            *slot = Some((x, y, z, k));
+            blend_x8(&k, fx, fy, fz)
+        }
+    }
 }
 
 /// `procedural::fbm3` of eight points, equal to it lane by lane bit for bit.
 #[inline]
 #[must_use]
 pub fn fbm3_x8(p: Vec3x8, octaves: u32) -> F8 {
+    fbm3_x8_with(p, octaves, None)
+}
+
+#[inline(always)]
+fn fbm3_x8_with(p: Vec3x8, octaves: u32, mut cache: Option<&mut CornerCache>) -> F8 {
     let mut q = p;
     let mut a = 1.0_f32;
     let mut sum = F8::ZERO;
     let mut norm = 0.0_f32;
-    for _ in 0..octaves.max(1) {
-        sum += F8::splat(a) * value_noise3_x8(q);
+    for o in 0..octaves.max(1) {
+        let n = match cache.as_deref_mut() {
+            Some(c) if (o as usize) < c.octaves.len() => {
+                value_noise3_cached_x8(q, &mut c.octaves[o as usize])
+            }
+            _ => value_noise3_x8(q),
+        };
+        sum += F8::splat(a) * n;
         norm += a;
         a *= 0.5;
         q = q * F8::splat(2.0) + OCTAVE_SHIFT;
     }
     sum / F8::splat(norm)
+}
+
+/// The lanes whose bit is set in `bits`, as a mask.
+#[inline]
+fn lane_mask(bits: u32) -> F8 {
+    F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+        if bits & (1 << i) != 0 {
+            f32::from_bits(u32::MAX)
+        } else {
+            0.0
+        }
+    }))
 }
 
 /// A dense sample waiting for its light march: its lane and weight `T (1 − ΔT)`.
@@ -169,6 +256,24 @@ impl Volume {
     #[inline]
     #[must_use]
     pub fn raw_octaves_x8(&self, p: Vec3x8, max_octaves: u32) -> F8 {
+        self.raw_octaves_x8_with(p, max_octaves, None)
+    }
+
+    /// [`Volume::raw_octaves_x8`] with the noise's corners kept in `cache` between calls
+    /// (the camera rays' march, whose lanes stay in a cell for several steps).
+    #[inline]
+    #[must_use]
+    pub fn raw_cached_x8(&self, p: Vec3x8, cache: &mut CornerCache) -> F8 {
+        self.raw_octaves_x8_with(p, u32::MAX, Some(cache))
+    }
+
+    #[inline(always)]
+    fn raw_octaves_x8_with(
+        &self,
+        p: Vec3x8,
+        max_octaves: u32,
+        cache: Option<&mut CornerCache>,
+    ) -> F8 {
         match self.field {
             DensityField::Slab { .. } => {
                 let lanes = p.to_lanes();
@@ -188,7 +293,7 @@ impl Volume {
                     .fast_min(F8::ONE);
                 let shape = F8::splat(4.0) * h * (F8::ONE - h);
                 let q = p * F8::splat(frequency) + offset;
-                fbm3_x8(q, octaves.min(max_octaves)) + F8::splat(coverage)
+                fbm3_x8_with(q, octaves.min(max_octaves), cache) + F8::splat(coverage)
                     - F8::splat(falloff) * (F8::ONE - shape)
             }
         }
@@ -237,23 +342,31 @@ impl Volume {
             job_dl: [0.0; LANES],
             jobs: 0,
         };
-        let mut dt = [0.0_f32; LANES];
-        let mut pm = [Vec3::ZERO; LANES];
+        // The lanes' rays, positions and step counts in SIMD lanes; each line below is the
+        // plain loop's arithmetic lane-wise (`Ray::at`, `step.min(end − t)`, the jump).
+        let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
+        let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
+        let (mut tv, endv) = (F8::from(t), F8::from(end));
+        let (step, half, inv) = (F8::splat(self.step), F8::splat(0.5), F8::splat(inv_l));
+        let most = F8::splat(self.max_steps as f32); // exact: at most 100 000
+        let mut steps = F8::ZERO;
+        let mut livem = lane_mask(live);
+        let mut corners = CornerCache::default();
         while live != 0 {
-            let first = live.trailing_zeros() as usize;
-            for i in 0..LANES {
-                let lane = if live & (1 << i) != 0 { i } else { first };
-                dt[i] = self.step.min(end[lane] - t[lane]);
-                pm[i] = rays[lane].at(t[lane] + 0.5 * dt[i]);
-            }
-            let raw = self.raw_octaves_x8(Vec3x8::from_lanes(&pm), u32::MAX).to_array();
-            let stepping = live;
-            for i in (0..LANES).filter(|i| stepping & (1 << i) != 0) {
-                let (dt, raw) = (dt[i], raw[i]);
-                out[i].steps += 1;
-                if raw > 0.0 {
-                    let rho = self.density_of(raw);
-                    let dtr = (-self.sigma * rho * dt).exp();
+            let dt = step.fast_min(endv - tv);
+            let pm = o + d * (tv + half * dt);
+            let raw = self.raw_cached_x8(pm, &mut corners);
+            steps += livem & F8::ONE;
+            let dense = raw.cmp_gt(F8::ZERO) & livem;
+            let mut bits = dense.move_mask() as u32;
+            let mut spent = 0u32;
+            if bits != 0 {
+                let (raw, dt, pm) = (raw.to_array(), dt.to_array(), pm.to_lanes());
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let rho = self.density_of(raw[i]);
+                    let dtr = (-self.sigma * rho * dt[i]).exp();
                     if sun.is_some() {
                         let w = out[i].transmittance * (1.0 - dtr);
                         self.queue_dense(&mut queue, i, pm[i], w, sun, &phase, &mut out, c);
@@ -264,19 +377,26 @@ impl Volume {
                     let o = &mut out[i];
                     o.transmittance *= dtr;
                     if o.transmittance < self.min_transmittance {
-                        live &= !(1 << i);
-                        continue;
+                        spent |= 1 << i;
                     }
-                    t[i] += dt;
-                } else if self.adaptive {
-                    t[i] += dt.max(0.5 * dt - raw * inv_l);
-                } else {
-                    t[i] += dt;
-                }
-                if !(t[i] < end[i] && out[i].steps < self.max_steps) {
-                    live &= !(1 << i);
                 }
             }
+            // Dense: the fixed step; empty: the jump past the empty ball (adaptive).
+            let empty_step = if self.adaptive {
+                dt.fast_max(half * dt - raw * inv)
+            } else {
+                dt
+            };
+            tv = livem.blend(dense.blend(tv + dt, tv + empty_step), tv);
+            livem = livem & tv.cmp_lt(endv) & steps.cmp_lt(most);
+            if spent != 0 {
+                livem = livem & !lane_mask(spent);
+            }
+            live = livem.move_mask() as u32;
+        }
+        let steps = steps.to_array();
+        for (o, s) in out.iter_mut().zip(steps) {
+            o.steps = s as u32;
         }
         self.flush(&mut queue, sun, &phase, &mut out);
         for o in &out {
