@@ -164,7 +164,7 @@ pub fn value_noise3_x8(p: Vec3x8) -> F8 {
 /// functions of the cells, so the noise is the same bit for bit).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CornerCache {
-    octaves: [Option<(u32x8, u32x8, u32x8, [F8; 8])>; 8],
+    octaves: [Option<(u32x8, u32x8, u32x8, [F8; 8])>; 4],
 }
 
 /// [`value_noise3_x8`] through `slot` of a [`CornerCache`].
@@ -229,26 +229,26 @@ fn lane_mask(bits: u32) -> F8 {
     }))
 }
 
-/// A dense sample waiting for its light march: its lane and weight `T (1 − ΔT)`.
+/// A dense sample waiting for its light march: its lane, midpoint and weight `T (1 − ΔT)`.
 #[derive(Clone, Copy, Debug, Default)]
 struct Dense {
     lane: usize,
+    p: Vec3,
     w: f32,
 }
 
 /// Most dense samples queued before their light is worked out.
 const QUEUE: usize = 64;
 
-/// Queued dense samples of a packet and the light-march samples being gathered for them.
+/// Light-march steps whose noise corners are kept between groups (step `j` of one group of
+/// eight dense samples lies next to step `j` of the group before).
+const LIGHT_CACHED: usize = 4;
+
+/// Queued dense samples of a packet, and the corner caches of their light marches.
 struct LightQueue {
     dense: [Dense; QUEUE],
-    depth: [f32; QUEUE],
     n: usize,
-    /// Light-march samples gathered: the dense sample they belong to, position and length.
-    job_of: [usize; LANES],
-    job_at: [Vec3; LANES],
-    job_dl: [f32; LANES],
-    jobs: usize,
+    corners: [CornerCache; LIGHT_CACHED],
 }
 
 impl Volume {
@@ -335,12 +335,8 @@ impl Volume {
         let inv_l = 1.0 / self.lipschitz();
         let mut queue = LightQueue {
             dense: [Dense::default(); QUEUE],
-            depth: [0.0; QUEUE],
             n: 0,
-            job_of: [0; LANES],
-            job_at: [Vec3::ZERO; LANES],
-            job_dl: [0.0; LANES],
-            jobs: 0,
+            corners: [CornerCache::default(); LIGHT_CACHED],
         };
         // The lanes' rays, positions and step counts in SIMD lanes; each line below is the
         // plain loop's arithmetic lane-wise (`Ray::at`, `step.min(end − t)`, the jump).
@@ -398,15 +394,15 @@ impl Volume {
         for (o, s) in out.iter_mut().zip(steps) {
             o.steps = s as u32;
         }
-        self.flush(&mut queue, sun, &phase, &mut out);
+        self.flush(&mut queue, sun, &phase, &mut out, c);
         for o in &out {
             c.volume_steps += u64::from(o.steps);
         }
         out
     }
 
-    /// Queue the dense sample of lane `lane` at `p` (weight `w`) and its light-march samples;
-    /// a full queue is worked out first.
+    /// Queue the dense sample of lane `lane` at `p` (weight `w`); a full queue is worked
+    /// out first.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn queue_dense(
@@ -421,78 +417,75 @@ impl Volume {
         c: &mut Counters,
     ) {
         if q.n == QUEUE {
-            self.flush(q, sun, phase, out);
+            self.flush(q, sun, phase, out, c);
         }
-        let s = q.n;
-        q.dense[s] = Dense { lane, w };
-        q.depth[s] = 0.0;
+        q.dense[q.n] = Dense { lane, p, w };
         q.n += 1;
-        let Some((l, _)) = sun else { return };
-        if !self.light_march {
-            return;
-        }
-        // `sun_transmittance`'s loop, with the density samples gathered instead of taken.
-        let exit = ray_box(&Ray { origin: p, dir: l }, self.min, self.max).map_or(0.0, |t| t.y);
-        let mut t = 0.0;
-        for _ in 0..self.light_steps {
-            if t >= exit {
-                break;
-            }
-            let dl = self.light_step.min(exit - t);
-            q.job_of[q.jobs] = s;
-            q.job_at[q.jobs] = p + l * (t + 0.5 * dl);
-            q.job_dl[q.jobs] = dl;
-            q.jobs += 1;
-            if q.jobs == LANES {
-                self.run_jobs(q);
-            }
-            c.volume_light_steps += 1;
-            t += dl;
-        }
     }
 
-    /// Evaluate the gathered light-march samples in one packet and add each one's optical
-    /// depth to its dense sample, in the order they were gathered.
-    #[inline]
-    fn run_jobs(&self, q: &mut LightQueue) {
-        if q.jobs == 0 {
-            return;
-        }
-        let n = q.jobs;
-        let at: [Vec3; LANES] = std::array::from_fn(|i| q.job_at[i.min(n - 1)]);
-        let raw = self
-            .raw_octaves_x8(Vec3x8::from_lanes(&at), LIGHT_OCTAVES)
-            .to_array();
-        for j in 0..n {
-            q.depth[q.job_of[j]] += self.density_of(raw[j]) * q.job_dl[j];
-        }
-        q.jobs = 0;
-    }
-
-    /// Work out the light of every queued dense sample and add it to its lane, in order.
+    /// Work out the light of every queued dense sample, eight samples' light marches in
+    /// lockstep (`sun_transmittance`'s loop lane-wise, each lane's optical depth summed in
+    /// its own order), and add it to its lane, in the order the samples were queued.
     fn flush(
         &self,
         q: &mut LightQueue,
         sun: Option<(Vec3, Vec3)>,
         phase: &[f32; LANES],
         out: &mut [VolumeSample; LANES],
+        c: &mut Counters,
     ) {
-        self.run_jobs(q);
-        let Some((_, radiance)) = sun else {
-            q.n = 0;
+        let n = std::mem::take(&mut q.n);
+        let Some((l, radiance)) = sun else {
             return;
         };
-        for s in 0..q.n {
-            let d = q.dense[s];
-            let ts = if self.light_march {
-                (-self.sigma * q.depth[s]).exp()
-            } else {
-                1.0
-            };
-            let mut light = self.ambient;
-            light += radiance * (ts * phase[d.lane]);
-            out[d.lane].radiance += d.w * self.albedo * light;
+        for group in (0..n).step_by(LANES) {
+            let g = LANES.min(n - group);
+            let dense: [Dense; LANES] = std::array::from_fn(|k| q.dense[group + k.min(g - 1)]);
+            let mut depth = [0.0_f32; LANES];
+            if self.light_march {
+                let exit: [f32; LANES] = std::array::from_fn(|k| {
+                    ray_box(&Ray { origin: dense[k].p, dir: l }, self.min, self.max)
+                        .map_or(0.0, |t| t.y)
+                });
+                let mut t = [0.0_f32; LANES];
+                let mut dl = [0.0_f32; LANES];
+                let mut at: [Vec3; LANES] = std::array::from_fn(|k| dense[k].p);
+                for j in 0..self.light_steps as usize {
+                    let mut marching = 0u32;
+                    for k in 0..g {
+                        if t[k] < exit[k] {
+                            marching |= 1 << k;
+                            dl[k] = self.light_step.min(exit[k] - t[k]);
+                            at[k] = dense[k].p + l * (t[k] + 0.5 * dl[k]);
+                        }
+                    }
+                    if marching == 0 {
+                        break;
+                    }
+                    // Lanes that are done keep their last point (the corners stay valid).
+                    let p = Vec3x8::from_lanes(&at);
+                    let raw = match q.corners.get_mut(j) {
+                        Some(cache) => self.raw_octaves_x8_with(p, LIGHT_OCTAVES, Some(cache)),
+                        None => self.raw_octaves_x8(p, LIGHT_OCTAVES),
+                    }
+                    .to_array();
+                    for k in (0..g).filter(|k| marching & (1 << k) != 0) {
+                        depth[k] += self.density_of(raw[k]) * dl[k];
+                        c.volume_light_steps += 1;
+                        t[k] += dl[k];
+                    }
+                }
+            }
+            for (d, depth) in dense.iter().zip(depth).take(g) {
+                let ts = if self.light_march {
+                    (-self.sigma * depth).exp()
+                } else {
+                    1.0
+                };
+                let mut light = self.ambient;
+                light += radiance * (ts * phase[d.lane]);
+                out[d.lane].radiance += d.w * self.albedo * light;
+            }
         }
-        q.n = 0;
     }
 }
