@@ -74,6 +74,17 @@ fn finish_hash_x8(mut h: u32x8) -> F8 {
     top.round_float() * F8::splat(2.0 / 16_777_216.0) - F8::ONE
 }
 
+/// `procedural::finish_hash`, one value.
+#[inline(always)]
+fn finish_hash(mut h: u32) -> f32 {
+    h ^= h >> 15;
+    h = h.wrapping_mul(MIX_1);
+    h ^= h >> 12;
+    h = h.wrapping_mul(MIX_2);
+    h ^= h >> 15;
+    (h >> 8) as f32 * (2.0 / 16_777_216.0) - 1.0
+}
+
 /// The lattice cell of `x` (`floor`, as an integer and as a float) and the fraction, exact
 /// for `|x| < 2²³`.
 #[inline(always)]
@@ -99,8 +110,32 @@ fn lerp_x8(a: F8, b: F8, t: F8) -> F8 {
 /// The hashed values at the eight corners of each lane's lattice cell, in the order
 /// `value_noise3` blends them: `(x0,y0,z0), (x1,y0,z0), (x0,y1,z0), (x1,y1,z0)`, then the
 /// same at `z1`.
+///
+/// Neighbouring rays are mostly in the same cell: then the eight corners are hashed once,
+/// in scalar code (the same integer operations), and shared by every lane.
 #[inline(always)]
 fn corners_x8(x: u32x8, y: u32x8, z: u32x8) -> [F8; 8] {
+    let (x0, y0, z0) = (x.as_array_ref()[0], y.as_array_ref()[0], z.as_array_ref()[0]);
+    let shared = x.cmp_eq(u32x8::splat(x0)) & y.cmp_eq(u32x8::splat(y0)) & z.cmp_eq(u32x8::splat(z0));
+    if shared.all() {
+        let hx0 = x0.wrapping_mul(HASH_X);
+        let hx1 = hx0.wrapping_add(HASH_X);
+        let hy0 = y0.wrapping_mul(HASH_Y);
+        let hy1 = hy0.wrapping_add(HASH_Y);
+        let hz0 = z0.wrapping_mul(HASH_Z);
+        let hz1 = hz0.wrapping_add(HASH_Z);
+        let h = |a: u32, b: u32, c: u32| F8::splat(finish_hash(a ^ b ^ c));
+        return [
+            h(hx0, hy0, hz0),
+            h(hx1, hy0, hz0),
+            h(hx0, hy1, hz0),
+            h(hx1, hy1, hz0),
+            h(hx0, hy0, hz1),
+            h(hx1, hy0, hz1),
+            h(hx0, hy1, hz1),
+            h(hx1, hy1, hz1),
+        ];
+    }
     // (x + 1) · H = x · H + H (mod 2³²): one product per axis.
     let hx0 = mul_lo(x, HASH_X);
     let hx1 = hx0 + u32x8::splat(HASH_X);
@@ -340,9 +375,14 @@ impl Volume {
         };
         // The lanes' rays, positions and step counts in SIMD lanes; each line below is the
         // plain loop's arithmetic lane-wise (`Ray::at`, `step.min(end − t)`, the jump).
-        let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
-        let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
-        let (mut tv, endv) = (F8::from(t), F8::from(end));
+        // Lanes that are not marching follow a live one (same ray, same steps), so the
+        // eight points stay together and share noise cells.
+        let follow = live.trailing_zeros() as usize % LANES;
+        let lane = |i: usize| if live & (1 << i) != 0 { i } else { follow };
+        let mut o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[lane(i)].origin));
+        let mut d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[lane(i)].dir));
+        let mut tv = F8::from(std::array::from_fn::<f32, LANES, _>(|i| t[lane(i)]));
+        let mut endv = F8::from(std::array::from_fn::<f32, LANES, _>(|i| end[lane(i)]));
         let (step, half, inv) = (F8::splat(self.step), F8::splat(0.5), F8::splat(inv_l));
         let most = F8::splat(self.max_steps as f32); // exact: at most 100 000
         let mut steps = F8::ZERO;
@@ -383,12 +423,24 @@ impl Volume {
             } else {
                 dt
             };
-            tv = livem.blend(dense.blend(tv + dt, tv + empty_step), tv);
+            // Every lane steps by its own sample (a follower as the lane it follows).
+            tv = raw.cmp_gt(F8::ZERO).blend(tv + dt, tv + empty_step);
             livem = livem & tv.cmp_lt(endv) & steps.cmp_lt(most);
             if spent != 0 {
                 livem = livem & !lane_mask(spent);
             }
+            let was = live;
             live = livem.move_mask() as u32;
+            if live != was && live != 0 {
+                // Lanes that stopped follow a live lane from here.
+                let f = live.trailing_zeros() as usize;
+                let dead = !livem;
+                let pick = |v: F8| dead.blend(F8::splat(v.as_array_ref()[f]), v);
+                o = Vec3x8 { x: pick(o.x), y: pick(o.y), z: pick(o.z) };
+                d = Vec3x8 { x: pick(d.x), y: pick(d.y), z: pick(d.z) };
+                tv = pick(tv);
+                endv = pick(endv);
+            }
         }
         let steps = steps.to_array();
         for (o, s) in out.iter_mut().zip(steps) {
@@ -462,8 +514,12 @@ impl Volume {
                     if marching == 0 {
                         break;
                     }
-                    // Lanes that are done keep their last point (the corners stay valid).
-                    let p = Vec3x8::from_lanes(&at);
+                    // Lanes that are done take a marching lane's point (their value is not
+                    // used; the eight points stay together and share noise cells).
+                    let f = marching.trailing_zeros() as usize;
+                    let pts: [Vec3; LANES] =
+                        std::array::from_fn(|k| if marching & (1 << k) != 0 { at[k] } else { at[f] });
+                    let p = Vec3x8::from_lanes(&pts);
                     let raw = match q.corners.get_mut(j) {
                         Some(cache) => self.raw_octaves_x8_with(p, LIGHT_OCTAVES, Some(cache)),
                         None => self.raw_octaves_x8(p, LIGHT_OCTAVES),
