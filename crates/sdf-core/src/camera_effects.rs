@@ -125,6 +125,50 @@ pub fn thin_lens_ray(
     }
 }
 
+/// What the lens rays of one pixel share ([`lens_ray`] split in two): the pinhole ray, its
+/// point on the focus plane, and the pixel's rotation of the spiral. [`LensPixel::ray`] is
+/// `lens_ray` bit for bit (the same operations on the same values), the per-pixel part done
+/// once instead of once per ray.
+#[derive(Clone, Copy, Debug)]
+pub struct LensPixel {
+    pinhole: Ray,
+    focus: Vec3,
+    rotation: f32,
+}
+
+impl LensPixel {
+    /// The shared part of pixel `(x, y)`'s lens rays.
+    #[inline]
+    #[must_use]
+    pub fn new(camera: &Camera, dof: &DepthOfField, x: u32, y: u32, width: u32, height: u32) -> Self {
+        let uv = Camera::pixel_uv(x as f32, y as f32, width, height);
+        let pinhole = camera.ray(uv);
+        LensPixel {
+            pinhole,
+            focus: pinhole.origin
+                + pinhole.dir * (dof.focus_distance / pinhole.dir.dot(camera.forward)),
+            rotation: pixel_rotation(x, y),
+        }
+    }
+
+    /// `lens_ray(camera, dof, x, y, width, height, i)` for a lens with more than one ray per
+    /// pixel.
+    #[inline]
+    #[must_use]
+    pub fn ray(&self, camera: &Camera, dof: &DepthOfField, i: u32) -> Ray {
+        let lens = vogel_disk(i, dof.rays_per_pixel(), self.rotation);
+        let offset = dof.aperture * (lens.x * camera.right + lens.y * camera.up);
+        if offset == Vec3::ZERO {
+            return self.pinhole;
+        }
+        let origin = camera.eye + offset;
+        Ray {
+            origin,
+            dir: (self.focus - origin).normalize_or(self.pinhole.dir),
+        }
+    }
+}
+
 /// Ray `i` of pixel `(x, y)` in a `width × height` image under `dof`: the pinhole ray when
 /// `dof.rays_per_pixel() == 1`, else a thin-lens ray from the pixel's rotated Vogel spiral.
 #[inline]
@@ -205,13 +249,14 @@ pub fn span_radiance<S: crate::Sdf>(
     let rays_per_pixel = dof.map_or(1, DepthOfField::rays_per_pixel);
     let mut sum = [Vec3::ZERO; LANES];
     let mut total = [0u32; LANES];
+    let x = |k: usize| x0 + k.min(len.max(1) - 1) as u32;
+    let lens = dof
+        .filter(|_| rays_per_pixel > 1)
+        .map(|d| (d, std::array::from_fn::<_, LANES, _>(|k| LensPixel::new(camera, d, x(k), y, width, height))));
     for i in 0..rays_per_pixel {
-        let rays: [Ray; LANES] = std::array::from_fn(|k| {
-            let x = x0 + k.min(len.max(1) - 1) as u32;
-            match dof {
-                Some(d) if rays_per_pixel > 1 => lens_ray(camera, d, x, y, width, height, i),
-                _ => camera.ray_for_pixel(x, y, width, height),
-            }
+        let rays: [Ray; LANES] = std::array::from_fn(|k| match &lens {
+            Some((d, pixels)) => pixels[k].ray(camera, d, i),
+            None => camera.ray_for_pixel(x(k), y, width, height),
         });
         let (linear, s) = shader.radiance_x8(&rays, len, c);
         for k in 0..len {
