@@ -51,7 +51,13 @@ fn noise_packets_equal_the_scalar_noise_at_awkward_points() {
         });
         let v = value_noise3_x8(lanes(pts)).to_array();
         for i in 0..LANES {
-            assert!(same(v[i], value_noise3(pts[i])), "{:?}: {} vs {}", pts[i], v[i], value_noise3(pts[i]));
+            assert!(
+                same(v[i], value_noise3(pts[i])),
+                "{:?}: {} vs {}",
+                pts[i],
+                v[i],
+                value_noise3(pts[i])
+            );
         }
     }
 }
@@ -131,7 +137,10 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
     let cam = CloudsScene::orbit().camera().unwrap();
     let suns = [
         None,
-        Some((Vec3::new(0.45, 0.55, 0.7).normalize(), Vec3::new(2.6, 2.4, 2.1))),
+        Some((
+            Vec3::new(0.45, 0.55, 0.7).normalize(),
+            Vec3::new(2.6, 2.4, 2.1),
+        )),
     ];
     let mut packets = 0;
     for v in volumes() {
@@ -142,8 +151,13 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                 let rays: [Ray; LANES] = std::array::from_fn(|i| {
                     cam.ray_for_pixel((k * 37 + i as u32 * 3) % 320, (k * 11) % 180, 320, 180)
                 });
-                let t_max: [f32; LANES] =
-                    std::array::from_fn(|i| if (i + k as usize) % 3 == 0 { 9.0 + i as f32 } else { f32::INFINITY });
+                let t_max: [f32; LANES] = std::array::from_fn(|i| {
+                    if (i + k as usize) % 3 == 0 {
+                        9.0 + i as f32
+                    } else {
+                        f32::INFINITY
+                    }
+                });
                 let active = if k % 5 == 0 { 0b1011_1111 } else { 0xff };
                 let (mut cp, mut cs) = (Counters::default(), Counters::default());
                 let got = v.integrate_x8(&rays, &t_max, active, sun, &mut cp);

@@ -140,7 +140,14 @@ impl LensPixel {
     /// The shared part of pixel `(x, y)`'s lens rays.
     #[inline]
     #[must_use]
-    pub fn new(camera: &Camera, dof: &DepthOfField, x: u32, y: u32, width: u32, height: u32) -> Self {
+    pub fn new(
+        camera: &Camera,
+        dof: &DepthOfField,
+        x: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+    ) -> Self {
         let uv = Camera::pixel_uv(x as f32, y as f32, width, height);
         let pinhole = camera.ray(uv);
         LensPixel {
@@ -250,9 +257,14 @@ pub fn span_radiance<S: crate::Sdf>(
     let mut sum = [Vec3::ZERO; LANES];
     let mut total = [0u32; LANES];
     let x = |k: usize| x0 + k.min(len.max(1) - 1) as u32;
-    let lens = dof
-        .filter(|_| rays_per_pixel > 1)
-        .map(|d| (d, std::array::from_fn::<_, LANES, _>(|k| LensPixel::new(camera, d, x(k), y, width, height))));
+    let lens = dof.filter(|_| rays_per_pixel > 1).map(|d| {
+        (
+            d,
+            std::array::from_fn::<_, LANES, _>(|k| {
+                LensPixel::new(camera, d, x(k), y, width, height)
+            }),
+        )
+    });
     for i in 0..rays_per_pixel {
         let rays: [Ray; LANES] = std::array::from_fn(|k| match &lens {
             Some((d, pixels)) => pixels[k].ray(camera, d, i),

@@ -39,12 +39,12 @@ use crate::accel::textbook;
 use crate::counters::Counters;
 use crate::march::Outcome;
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
+use crate::packet::LANES;
 use crate::procedural::{fbm3, fbm3_lipschitz};
 use crate::ray::Ray;
 use crate::render::SceneShader;
 use crate::scene::Scene;
 use crate::sdf::Sdf;
-use crate::packet::LANES;
 use crate::shading::{span_rays, PixelShader};
 
 /// Octaves of the clouds' fbm the light march samples: self-shadowing needs only the large

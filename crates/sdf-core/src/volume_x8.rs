@@ -27,7 +27,9 @@ use crate::counters::Counters;
 use crate::packet::{Vec3x8, F8, LANES};
 use crate::procedural::value_noise3;
 use crate::ray::Ray;
-use crate::volume::{henyey_greenstein, ray_box, DensityField, Volume, VolumeSample, LIGHT_OCTAVES};
+use crate::volume::{
+    henyey_greenstein, ray_box, DensityField, Volume, VolumeSample, LIGHT_OCTAVES,
+};
 
 /// The per-axis multipliers and mixing constants of `procedural::hash3`.
 const HASH_X: u32 = 0x8da6_b343;
@@ -115,8 +117,13 @@ fn lerp_x8(a: F8, b: F8, t: F8) -> F8 {
 /// in scalar code (the same integer operations), and shared by every lane.
 #[inline(always)]
 fn corners_x8(x: u32x8, y: u32x8, z: u32x8) -> [F8; 8] {
-    let (x0, y0, z0) = (x.as_array_ref()[0], y.as_array_ref()[0], z.as_array_ref()[0]);
-    let shared = x.cmp_eq(u32x8::splat(x0)) & y.cmp_eq(u32x8::splat(y0)) & z.cmp_eq(u32x8::splat(z0));
+    let (x0, y0, z0) = (
+        x.as_array_ref()[0],
+        y.as_array_ref()[0],
+        z.as_array_ref()[0],
+    );
+    let shared =
+        x.cmp_eq(u32x8::splat(x0)) & y.cmp_eq(u32x8::splat(y0)) & z.cmp_eq(u32x8::splat(z0));
     if shared.all() {
         let hx0 = x0.wrapping_mul(HASH_X);
         let hx1 = hx0.wrapping_add(HASH_X);
@@ -178,7 +185,9 @@ fn exact_cells(p: Vec3x8) -> bool {
 #[cold]
 fn value_noise3_lanes(p: Vec3x8) -> F8 {
     let lanes = p.to_lanes();
-    F8::from(std::array::from_fn::<f32, LANES, _>(|i| value_noise3(lanes[i])))
+    F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+        value_noise3(lanes[i])
+    }))
 }
 
 /// [`value_noise3`] of eight points, equal to it lane by lane bit for bit.
@@ -194,17 +203,20 @@ pub fn value_noise3_x8(p: Vec3x8) -> F8 {
     blend_x8(&corners_x8(x, y, z), fx, fy, fz)
 }
 
+/// Each lane's cell (`x`, `y`, `z`) and the values at its eight corners.
+type CellCorners = (u32x8, u32x8, u32x8, [F8; 8]);
+
 /// The corner values of the cells eight lanes were last in, per octave: a packet whose lanes
 /// are all still in the same cells reuses them instead of hashing again (the values are
 /// functions of the cells, so the noise is the same bit for bit).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CornerCache {
-    octaves: [Option<(u32x8, u32x8, u32x8, [F8; 8])>; 4],
+    octaves: [Option<CellCorners>; 4],
 }
 
 /// [`value_noise3_x8`] through `slot` of a [`CornerCache`].
 #[inline]
-fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<(u32x8, u32x8, u32x8, [F8; 8])>) -> F8 {
+fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<CellCorners>) -> F8 {
     if !exact_cells(p) {
         *slot = None;
         return value_noise3_lanes(p);
@@ -427,7 +439,7 @@ impl Volume {
             tv = raw.cmp_gt(F8::ZERO).blend(tv + dt, tv + empty_step);
             livem = livem & tv.cmp_lt(endv) & steps.cmp_lt(most);
             if spent != 0 {
-                livem = livem & !lane_mask(spent);
+                livem &= !lane_mask(spent);
             }
             let was = live;
             live = livem.move_mask() as u32;
@@ -436,8 +448,16 @@ impl Volume {
                 let f = live.trailing_zeros() as usize;
                 let dead = !livem;
                 let pick = |v: F8| dead.blend(F8::splat(v.as_array_ref()[f]), v);
-                o = Vec3x8 { x: pick(o.x), y: pick(o.y), z: pick(o.z) };
-                d = Vec3x8 { x: pick(d.x), y: pick(d.y), z: pick(d.z) };
+                o = Vec3x8 {
+                    x: pick(o.x),
+                    y: pick(o.y),
+                    z: pick(o.z),
+                };
+                d = Vec3x8 {
+                    x: pick(d.x),
+                    y: pick(d.y),
+                    z: pick(d.z),
+                };
                 tv = pick(tv);
                 endv = pick(endv);
             }
@@ -496,8 +516,15 @@ impl Volume {
             let mut depth = [0.0_f32; LANES];
             if self.light_march {
                 let exit: [f32; LANES] = std::array::from_fn(|k| {
-                    ray_box(&Ray { origin: dense[k].p, dir: l }, self.min, self.max)
-                        .map_or(0.0, |t| t.y)
+                    ray_box(
+                        &Ray {
+                            origin: dense[k].p,
+                            dir: l,
+                        },
+                        self.min,
+                        self.max,
+                    )
+                    .map_or(0.0, |t| t.y)
                 });
                 let mut t = [0.0_f32; LANES];
                 let mut dl = [0.0_f32; LANES];
@@ -517,8 +544,13 @@ impl Volume {
                     // Lanes that are done take a marching lane's point (their value is not
                     // used; the eight points stay together and share noise cells).
                     let f = marching.trailing_zeros() as usize;
-                    let pts: [Vec3; LANES] =
-                        std::array::from_fn(|k| if marching & (1 << k) != 0 { at[k] } else { at[f] });
+                    let pts: [Vec3; LANES] = std::array::from_fn(|k| {
+                        if marching & (1 << k) != 0 {
+                            at[k]
+                        } else {
+                            at[f]
+                        }
+                    });
                     let p = Vec3x8::from_lanes(&pts);
                     let raw = match q.corners.get_mut(j) {
                         Some(cache) => self.raw_octaves_x8_with(p, LIGHT_OCTAVES, Some(cache)),

@@ -33,7 +33,10 @@ impl<S: Sdf> SceneShader<'_, S> {
     ) -> ([Vec3; LANES], [u32; LANES]) {
         let n = n.min(LANES);
         if let Some((linear, results)) = self.radiance_results_x8(rays, n, c) {
-            return (linear, std::array::from_fn(|i| if i < n { results[i].steps } else { 0 }));
+            return (
+                linear,
+                std::array::from_fn(|i| if i < n { results[i].steps } else { 0 }),
+            );
         }
         // No packet form: ray by ray, the plain way.
         let mut linear = [Vec3::ZERO; LANES];
