@@ -11,7 +11,7 @@
 use glam::Vec3;
 
 use super::{LightTerms, SceneShader, Vis};
-use crate::accel::{march_layout_x8, textbook};
+use crate::accel::{march_layout_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
@@ -80,11 +80,34 @@ impl<S: Sdf> SceneShader<'_, S> {
         let ends: [Vec3; LANES] = std::array::from_fn(|i| rays[i].at(results[i].t));
         let views: [Vec3; LANES] = std::array::from_fn(|i| -rays[i].dir);
         let at = Vec3x8::from_lanes(&ends);
+        // As the span does: where every surface lane lies on the floor far from the objects,
+        // the normal and material come from the plane (`Sdf::floor_alone_x8`, bit-equal).
+        let mut surface_lanes = 0u32;
+        for (i, r) in results.iter().enumerate().take(n) {
+            if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
+                surface_lanes |= 1 << i;
+            }
+        }
+        let floor = match scene.sdf.layout().and_then(|l| l.floor) {
+            Some(h) if surfaces => {
+                let (alone, id) = scene.sdf.floor_alone_x8(at, 2.0 * DEFAULT_NORMAL_STEP);
+                (alone & surface_lanes == surface_lanes).then_some((h, id))
+            }
+            _ => None,
+        };
         let normals = (wants_normal && surfaces).then(|| {
             let back = Vec3x8::from_lanes(&views);
-            normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+            let h = DEFAULT_NORMAL_STEP;
+            match floor {
+                Some((y, _)) => normal_x8(&FloorPlane(y), at, scene.normals, h, back),
+                None => normal_x8(&scene.sdf, at, scene.normals, h, back),
+            }
+            .to_lanes()
         });
-        let materials = surfaces.then(|| scene.sdf.material_x8(at));
+        let materials = surfaces.then(|| match floor {
+            Some((_, id)) => [id; LANES],
+            None => scene.sdf.material_x8(at),
+        });
         let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
         let mut terms = [LightTerms::default(); LANES];
         let mut lit = 0u32;
@@ -102,7 +125,7 @@ impl<S: Sdf> SceneShader<'_, S> {
             let plain = (0..LANES)
                 .any(|i| lit & (1 << i) != 0 && scene.material(materials[i]).procedural.is_some());
             if self.light_terms_have_packet_form() && !plain {
-                terms = self.light_terms_x8(&points, &normals, &views, &materials);
+                self.light_terms_x8(&points, &normals, &views, &materials, &mut terms);
             } else {
                 for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
                     let mut uncounted = Counters::default();
@@ -136,6 +159,13 @@ impl<S: Sdf> SceneShader<'_, S> {
                     }
                 }
                 sum
+            } else if direct_only
+                && (r.outcome == Outcome::Miss
+                    || (r.outcome == Outcome::StepLimit && !Self::nearly_hit(&r)))
+            {
+                // A miss with nothing after the direct light: the sky, as `radiance_from`.
+                c.primary(&r);
+                scene.effects.sky.colour(rays[i].dir)
             } else {
                 let nn = normals.map(|nn| nn[i]);
                 let vis = if replay && normals.is_some() {
