@@ -1,5 +1,5 @@
 //! Chapter 11's packet path (`camera_effects::span_radiance`: lens ray `i` of eight
-//! neighbouring pixels as one packet, `SceneShader::radiance_x8`) against the plain
+//! neighbouring pixels as one packet, `SceneShader::radiance_of_rays_x8`) against the plain
 //! `pixel_radiance`, pixel by pixel: the same linear radiance bit for bit and the same counts,
 //! for the lens settings the chapter's flags and keys reach (the golden images hold the
 //! frames, bloom included).

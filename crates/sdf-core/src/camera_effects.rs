@@ -236,7 +236,7 @@ pub fn pixel_radiance<S: crate::Sdf>(
 
 /// [`pixel_radiance`] of the pixels `x0 .. x0 + out.len()` (at most [`LANES`]) of row `y`
 /// into `out`, and each pixel's primary steps over all its lens rays into `steps`: ray `i`
-/// of the eight pixels marches as one packet ([`SceneShader::radiance_x8`]), and each pixel
+/// of the eight pixels marches as one packet ([`SceneShader::radiance_of_rays_x8`]), and each pixel
 /// sums its rays in the plain order, so `out` equals `pixel_radiance` bit for bit, with the
 /// same counts. Under [`crate::accel::textbook`] the packets are ray by ray.
 #[allow(clippy::too_many_arguments)]
@@ -270,7 +270,7 @@ pub fn span_radiance<S: crate::Sdf>(
             Some((d, pixels)) => pixels[k].ray(camera, d, i),
             None => camera.ray_for_pixel(x(k), y, width, height),
         });
-        let (linear, s) = shader.radiance_x8(&rays, len, c);
+        let (linear, s) = shader.radiance_of_rays_x8(&rays, len, c);
         for k in 0..len {
             if rays_per_pixel == 1 {
                 sum[k] = linear[k]; // the pinhole ray's radiance as it is

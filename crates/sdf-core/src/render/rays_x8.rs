@@ -25,7 +25,7 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// Linear radiance along the first `n` (at most [`LANES`]) of `rays`, as
     /// [`SceneShader::radiance`] gives it for each, and each ray's primary march steps.
     /// Lanes past `n` are not shaded (their entries are zero).
-    pub fn radiance_x8(
+    pub fn radiance_of_rays_x8(
         &self,
         rays: &[Ray; LANES],
         n: usize,
@@ -49,7 +49,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         (linear, steps)
     }
 
-    /// [`Self::radiance_x8`]'s packet path, with each ray's primary march; `None` (and no
+    /// [`Self::radiance_of_rays_x8`]'s packet path, with each ray's primary march; `None` (and no
     /// work done) where the scene has no packet form or the fast paths are off.
     pub(crate) fn radiance_results_x8(
         &self,
