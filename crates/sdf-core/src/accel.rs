@@ -277,11 +277,28 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
     reach: &[f32; LANES],
 ) -> [MarchResult; LANES] {
+    let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
+    march_layout_into_x8(sdf, layout, rays, active, settings, reach, &mut out);
+    out
+}
+
+/// [`march_layout_until_x8`] into `out` (every lane is written): the caller reads its lanes
+/// where the march wrote them, instead of copying a returned array whose narrow stores a wide
+/// copy would stall on.
+pub fn march_layout_into_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    rays: &[Ray; LANES],
+    active: u32,
+    settings: &MarchSettings,
+    reach: &[f32; LANES],
+    out: &mut [MarchResult; LANES],
+) {
     let lane_settings = |i: usize| MarchSettings {
         max_distance: reach[i],
         ..*settings
     };
-    let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
+    *out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
     let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
     let inf = F8::splat(f32::INFINITY);
@@ -328,7 +345,6 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
             }
         }
     }
-    out
 }
 
 /// [`march_layout_x8`] for one ray (one lane of a packet: the same latency as a scalar march).

@@ -12,10 +12,10 @@ use glam::{Vec2, Vec3};
 use wide::{CmpGt, CmpLt};
 
 use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
-use crate::accel::{march_layout_x8, textbook, FloorPlane};
+use crate::accel::{march_layout_into_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
-use crate::march::Outcome;
+use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
     hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, F8, LANES,
@@ -49,13 +49,18 @@ impl<S: Sdf> SceneShader<'_, S> {
             return;
         }
         let (rays, active) = span_rays(&scene.camera, x0, y, width, height, out.len());
-        let results = match self.layout() {
-            Some(layout) => march_layout_x8(&scene.sdf, &layout, &rays, active, &scene.march),
+        let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
+        match self.layout() {
+            Some(layout) => {
+                let reach = [scene.march.max_distance; LANES];
+                let m = &scene.march;
+                march_layout_into_x8(&scene.sdf, &layout, &rays, active, m, &reach, &mut results);
+            }
             None => {
                 let (o, d) = packet_of(&rays);
-                march_x8(&scene.sdf, o, d, active, &scene.march).results
+                results = march_x8(&scene.sdf, o, d, active, &scene.march).results;
             }
-        };
+        }
         // The normals of the primary hits, eight at once (bit-equal to `normal`), when the
         // shading or a reflection needs them.
         let wants_normal = scene.effects.shading.uses_lights() || self.plan.bounces > 0;
