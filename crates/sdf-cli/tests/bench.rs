@@ -42,8 +42,12 @@ fn json_rows_name_the_scene_and_its_fps() {
         assert_eq!(row["threads"], 1);
         assert_eq!(row["frames"], 2);
     }
-    // 48 x 27 pixels, one primary ray each, and the 3D chapter marches every one of them.
-    assert!(rows[1]["steps_per_px"].as_f64().unwrap() >= 1.0);
+    // 48 x 27 pixels, one primary ray each. The 3D chapter marches only the rays that meet
+    // an object's box (the floor and the sky are met analytically), so fewer steps than
+    // pixels, but some; and its counters see every hit's normal evaluated.
+    let steps = rows[1]["steps_per_px"].as_f64().unwrap();
+    assert!(steps > 0.0 && steps.is_finite(), "{}", rows[1]);
+    assert!(rows[1]["evals_per_px"].as_f64().unwrap() >= 1.0, "{}", rows[1]);
 }
 
 #[test]
