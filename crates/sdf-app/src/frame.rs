@@ -7,9 +7,9 @@
 use glam::Vec3;
 use rayon::prelude::*;
 use sdf_core::packet::{Vec3x8, F8, LANES};
-use wide::{i32x8 as I8, CmpEq};
 use sdf_core::shading::{heat_colour, PixelShader};
 use sdf_core::Counters;
+use wide::{i32x8 as I8, CmpEq};
 
 /// An RGB image in `0x00RRGGBB` words, row 0 at the top.
 #[derive(Clone, Debug, PartialEq, Eq)]

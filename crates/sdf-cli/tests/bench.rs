@@ -47,7 +47,11 @@ fn json_rows_name_the_scene_and_its_fps() {
     // pixels, but some; and its counters see every hit's normal evaluated.
     let steps = rows[1]["steps_per_px"].as_f64().unwrap();
     assert!(steps > 0.0 && steps.is_finite(), "{}", rows[1]);
-    assert!(rows[1]["evals_per_px"].as_f64().unwrap() >= 1.0, "{}", rows[1]);
+    assert!(
+        rows[1]["evals_per_px"].as_f64().unwrap() >= 1.0,
+        "{}",
+        rows[1]
+    );
 }
 
 #[test]
