@@ -6,8 +6,7 @@
 //! order, so the pixels and the counters equal the plain per-pixel loop bit for bit, for
 //! every number of bounces, with and without Fresnel, at several times (the sphere moves).
 
-use sdf_app::frame::pack;
-use sdf_app::{render_shader, Counters, Frame};
+use sdf_app::{Counters, Frame};
 use sdf_core::accel::set_textbook;
 use sdf_core::render::{RenderPlan, SceneShader};
 use sdf_core::scene::Scene;
@@ -18,24 +17,12 @@ use sdf_core::Sdf;
 const W: u32 = 160;
 const H: u32 = 90;
 
-/// Pixel by pixel with `PixelShader::shade` (no packets), single-threaded.
 fn render_plain<S: PixelShader>(shader: &S) -> (Frame, Counters) {
-    let mut frame = Frame::new(W, H);
-    let mut c = Counters::default();
-    for y in 0..H {
-        for x in 0..W {
-            let colour = shader.shade(x, y, W, H, &mut c);
-            frame.pixels[(y * W + x) as usize] = pack(colour, &mut c);
-        }
-    }
-    (frame, c)
+    sdf_tests::render::render_plain(shader, W, H)
 }
 
-/// Through `shade_span`, the packet path.
 fn render_packets<S: PixelShader>(shader: &S) -> (Frame, Counters) {
-    let mut frame = Frame::new(W, H);
-    let c = render_shader(&mut frame, shader, false);
-    (frame, c)
+    sdf_tests::render::render_packets(shader, W, H)
 }
 
 fn assert_packets_equal_plain<S: Sdf>(scene: &Scene<S>, label: &str) {

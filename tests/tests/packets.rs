@@ -5,8 +5,7 @@
 //! * Marching less (analytic floor, bounding box) against the plain loop given steps enough to
 //!   converge: within `Tolerance::STRICT_RENDER`.
 
-use sdf_app::frame::pack;
-use sdf_app::{render_shader, Counters, Frame};
+use sdf_app::{Counters, Frame};
 use sdf_core::operators::{BoolOp, SmoothKind};
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
@@ -19,23 +18,12 @@ use sdf_tests::golden::{compare, frame_image, Tolerance};
 const W: u32 = 320;
 const H: u32 = 180;
 
-/// Render pixel by pixel with `PixelShader::shade` (no packets), single-threaded.
 fn render_plain<S: PixelShader>(shader: &S) -> (Frame, Counters) {
-    let mut frame = Frame::new(W, H);
-    let mut c = Counters::default();
-    for y in 0..H {
-        for x in 0..W {
-            let colour = shader.shade(x, y, W, H, &mut c);
-            frame.pixels[(y * W + x) as usize] = pack(colour, &mut c);
-        }
-    }
-    (frame, c)
+    sdf_tests::render::render_plain(shader, W, H)
 }
 
 fn render_packets<S: PixelShader>(shader: &S) -> (Frame, Counters) {
-    let mut frame = Frame::new(W, H);
-    let c = render_shader(&mut frame, shader, false);
-    (frame, c)
+    sdf_tests::render::render_packets(shader, W, H)
 }
 
 fn all_modes() -> Vec<(ShadingModel, Shadows)> {

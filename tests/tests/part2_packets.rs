@@ -9,8 +9,7 @@
 //!   plain per-sample loop.
 
 use glam::Vec3;
-use sdf_app::frame::pack;
-use sdf_app::{render_shader, Counters, Frame};
+use sdf_app::{Counters, Frame};
 use sdf_core::antialias::{
     adaptive_mask, adaptive_mask_into, AaMethod, Pattern, Refine, Supersample,
 };
@@ -24,24 +23,12 @@ use sdf_core::Sdf;
 const W: u32 = 240;
 const H: u32 = 136;
 
-/// Render pixel by pixel with `PixelShader::shade` (no packets), single-threaded.
 fn render_plain<S: PixelShader>(shader: &S) -> (Frame, Counters) {
-    let mut frame = Frame::new(W, H);
-    let mut c = Counters::default();
-    for y in 0..H {
-        for x in 0..W {
-            let colour = shader.shade(x, y, W, H, &mut c);
-            frame.pixels[(y * W + x) as usize] = pack(colour, &mut c);
-        }
-    }
-    (frame, c)
+    sdf_tests::render::render_plain(shader, W, H)
 }
 
-/// Render through `render_shader` (spans of eight pixels, the packet path where it exists).
 fn render_packets<S: PixelShader>(shader: &S) -> (Frame, Counters) {
-    let mut frame = Frame::new(W, H);
-    let c = render_shader(&mut frame, shader, false);
-    (frame, c)
+    sdf_tests::render::render_packets(shader, W, H)
 }
 
 fn assert_same(plain: &(Frame, Counters), fast: &(Frame, Counters), label: &str) {
