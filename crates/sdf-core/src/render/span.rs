@@ -21,6 +21,7 @@ use crate::packet::{
     hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, F8, LANES,
 };
 use crate::post::vignette_axis;
+use crate::ray::Ray;
 use crate::scene::{LightKind, Material, ShadingModel, Shadows, MAX_LIGHTS};
 use crate::sdf::Sdf;
 use crate::shading::{packet_of, span_rays, PixelShader};
@@ -48,17 +49,65 @@ impl<S: Sdf> SceneShader<'_, S> {
             }
             return;
         }
-        let (rays, active) = span_rays(&scene.camera, x0, y, width, height, out.len());
+        let (rays, _) = span_rays(&scene.camera, x0, y, width, height, out.len());
+        let n = out.len().min(LANES);
+        let mut linear = [Vec3::ZERO; LANES];
         let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
+        self.radiance_into_x8(&rays, n, &mut linear, &mut results, c);
+        let vignette = self.vignette_factors(x0, y, width, height, out.len());
+        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+            let linear = linear[i];
+            *o = match (vignette, scene.effects.vignette) {
+                (None, Some(_)) => {
+                    let uv01 = Vec2::new(
+                        ((x0 + i as u32) as f32 + 0.5) / width as f32,
+                        (y as f32 + 0.5) / height as f32,
+                    );
+                    self.display(linear, uv01)
+                }
+                // Encoded below, eight at once.
+                _ => linear,
+            };
+            *s = results[i].steps;
+        }
+        // `display_with` of the span in SIMD lanes (bit-equal, lane by lane); lanes past the
+        // span's end repeat its last pixel and are not written back.
+        let n = out.len();
+        if n > 0 && (vignette.is_some() || scene.effects.vignette.is_none()) {
+            let linear = Vec3x8::from_lanes(&std::array::from_fn(|i| out[i.min(n - 1)]));
+            let encoded = scene
+                .effects
+                .display_with_x8(linear, vignette.map(F8::from))
+                .to_lanes();
+            out.copy_from_slice(&encoded[..n]);
+        }
+    }
+
+    /// Linear radiance along eight rays at once, [`SceneShader::radiance`] of each lane bit for
+    /// bit with the same counts, for the first `n` lanes (lanes past `n` must repeat lane
+    /// `n - 1`, as [`span_rays`] gives them, and are not counted), and each ray's primary
+    /// march. The caller has checked that the packet path applies (`S::SIMD`, no relaxation,
+    /// not [`textbook`]).
+    pub(crate) fn radiance_into_x8(
+        &self,
+        rays: &[Ray; LANES],
+        n: usize,
+        linear: &mut [Vec3; LANES],
+        results: &mut [MarchResult; LANES],
+        c: &mut Counters,
+    ) {
+        let scene = self.scene;
+        let n = n.clamp(1, LANES);
+        let active = (1u32 << n) - 1;
         match self.layout() {
             Some(layout) => {
                 let reach = [scene.march.max_distance; LANES];
                 let m = &scene.march;
-                march_layout_into_x8(&scene.sdf, &layout, &rays, active, m, &reach, &mut results);
+                march_layout_into_x8(&scene.sdf, &layout, &rays, active, m, &reach, results);
             }
             None => {
                 let (o, d) = packet_of(&rays);
-                results = march_x8(&scene.sdf, o, d, active, &scene.march).results;
+                *results = march_x8(&scene.sdf, o, d, active, &scene.march).results;
             }
         }
         // The normals of the primary hits, eight at once (bit-equal to `normal`), when the
@@ -75,7 +124,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         // around it is the floor plane's, bit for bit (`Sdf::floor_alone_x8`): its normal and
         // material come from the plane without evaluating the objects.
         let mut surface_lanes = 0u32;
-        for (i, r) in results.iter().enumerate().take(out.len()) {
+        for (i, r) in results.iter().enumerate().take(n) {
             if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
                 surface_lanes |= 1 << i;
             }
@@ -113,7 +162,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         if let (true, Some(normals), Some(materials)) = (replay, normals, materials) {
             let mut points = [Vec3::ZERO; LANES];
             let mut lit_normals = normals;
-            for i in 0..out.len() {
+            for i in 0..n {
                 let r = &results[i];
                 if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
                     // The surface point as `radiance_from` finds it (same p, n and material).
@@ -157,12 +206,11 @@ impl<S: Sdf> SceneShader<'_, S> {
         // With reflections, the span's reflection rays march in packets too (`reflect.rs`).
         let reflected = (!replay && self.reflections_have_packet_form())
             .then(|| self.radiance_x8(&rays, active, &results, normals, materials, c));
-        let vignette = self.vignette_factors(x0, y, width, height, out.len());
-        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
+        for i in 0..n {
             let r = results[i];
             let id = materials.map(|m| m[i]);
             let procedural = id.is_some_and(|id| scene.material(id).procedural.is_some());
-            let linear = if direct_only && lit & (1 << i) != 0 && !procedural {
+            linear[i] = if direct_only && lit & (1 << i) != 0 && !procedural {
                 c.primary(&r);
                 if r.outcome != Outcome::Hit {
                     c.near_hits += 1;
@@ -200,29 +248,6 @@ impl<S: Sdf> SceneShader<'_, S> {
                 };
                 self.radiance_from(&rays[i], Some((r, n, id)), vis, c)
             };
-            *o = match (vignette, scene.effects.vignette) {
-                (None, Some(_)) => {
-                    let uv01 = Vec2::new(
-                        ((x0 + i as u32) as f32 + 0.5) / width as f32,
-                        (y as f32 + 0.5) / height as f32,
-                    );
-                    self.display(linear, uv01)
-                }
-                // Encoded below, eight at once.
-                _ => linear,
-            };
-            *s = results[i].steps;
-        }
-        // `display_with` of the span in SIMD lanes (bit-equal, lane by lane); lanes past the
-        // span's end repeat its last pixel and are not written back.
-        let n = out.len();
-        if n > 0 && (vignette.is_some() || scene.effects.vignette.is_none()) {
-            let linear = Vec3x8::from_lanes(&std::array::from_fn(|i| out[i.min(n - 1)]));
-            let encoded = scene
-                .effects
-                .display_with_x8(linear, vignette.map(F8::from))
-                .to_lanes();
-            out.copy_from_slice(&encoded[..n]);
         }
     }
 
