@@ -2,14 +2,15 @@
 //! again does not touch the heap (a counting global allocator watches every thread), so
 //! memory stays flat however long the window runs.
 //!
-//! Rendered from inside the rayon pool, a frame makes no allocation at all. Rendered from
+//! Rendered from inside the rayon pool, a frame makes no allocation at all (counted on the test
+//! and render threads only, in steady state: see `sdf_tests::alloc`). Rendered from
 //! outside (as the window's main thread does), rayon's job injector takes a new block once
 //! every 63 frames and frees it again: a bounded, amortised cost with no growth, which the
 //! second half checks.
 //!
 //! One test in this binary on purpose: the counter is global.
 
-use sdf_tests::alloc::{per_frame, Counting};
+use sdf_tests::alloc::{count_this_thread, per_frame, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -30,8 +31,16 @@ fn chapters_render_without_allocating() {
             ($name, allocs, growth)
         }};
     }
+    // Counted: this thread and the render threads (not the test harness's own).
+    count_this_thread();
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .start_handler(|_| count_this_thread())
+        .build_global()
+        .expect("the global pool is first built here");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
+        .start_handler(|_| count_this_thread())
         .build()
         .unwrap();
     let inside = pool.install(|| {

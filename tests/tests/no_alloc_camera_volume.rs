@@ -3,7 +3,7 @@
 //! the chapter's buffers. The counting allocator of `no_alloc.rs`, in a binary of its own
 //! (the counter is global).
 
-use sdf_tests::alloc::{per_frame, Counting};
+use sdf_tests::alloc::{count_this_thread, per_frame, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -14,8 +14,11 @@ fn parse<A: clap::Parser>(name: &str) -> A {
 
 #[test]
 fn depth_of_field_and_cloud_packets_render_without_allocating() {
+    // Counted: this thread and the render threads (not the test harness's own).
+    count_this_thread();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
+        .start_handler(|_| count_this_thread())
         .build()
         .unwrap();
     let results = pool.install(|| {
