@@ -1,5 +1,5 @@
 //! The render loop allocates nothing per frame: after a warm-up frame, rendering a chapter
-//! again does not touch the heap (a counting global allocator watches every thread), so
+//! again does not touch the heap (a counting global allocator watches the render threads), so
 //! memory stays flat however long the window runs.
 //!
 //! Rendered from inside the rayon pool, a frame makes no allocation at all (counted on the test
