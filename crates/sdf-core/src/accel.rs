@@ -421,6 +421,19 @@ pub fn hard_shadow_layout<S: Sdf + ?Sized>(
     }
 }
 
+/// A repeatable stream of points spread over `region` (xorshift from `seed`), for the
+/// sampling tests: the same seed gives the same points.
+pub fn sample_points(region: Aabb, seed: u32) -> impl FnMut() -> Vec3 {
+    let mut seed = seed;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        seed as f32 / u32::MAX as f32
+    };
+    move || region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd())
+}
+
 /// Look for a point that breaks `layout` as a bound of `sdf`: sample `n` points of the box
 /// `region` (outside the layout's box and above its floor) and return the first where the
 /// scene's distance times `lipschitz` (the factor a scene divides its field by, 1 for an
@@ -434,16 +447,10 @@ pub fn layout_violation<S: Sdf + ?Sized>(
     n: u32,
     lipschitz: f32,
 ) -> Option<(Vec3, f32, f32)> {
-    let mut seed = 0x9e37_79b9_u32;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        seed as f32 / u32::MAX as f32
-    };
+    let mut point = sample_points(region, 0x9e37_79b9);
     let b = layout.bounds;
     for _ in 0..n {
-        let p = region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd());
+        let p = point();
         if b.contains(p) {
             continue;
         }
@@ -474,15 +481,9 @@ pub fn parts_violation<S: Sdf + ?Sized>(
     n: u32,
     lipschitz: f32,
 ) -> Option<(Vec3, f32, f32)> {
-    let mut seed = 0x2545_f491_u32;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        seed as f32 / u32::MAX as f32
-    };
+    let mut point = sample_points(region, 0x2545_f491);
     for _ in 0..n {
-        let p = region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd());
+        let p = point();
         if parts.iter().any(|b| b.contains(p)) {
             continue;
         }

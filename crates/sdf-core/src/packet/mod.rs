@@ -39,17 +39,9 @@ pub fn lane_mismatch<S: crate::Sdf + ?Sized>(
     region: crate::accel::Aabb,
     n: u32,
 ) -> Option<(glam::Vec3, f32, f32)> {
-    let mut seed = 0x2545_f491_u32;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        seed as f32 / u32::MAX as f32
-    };
+    let mut point = crate::accel::sample_points(region, 0x2545_f491);
     for _ in 0..n {
-        let p: [glam::Vec3; LANES] = std::array::from_fn(|_| {
-            region.min + (region.max - region.min) * glam::Vec3::new(rnd(), rnd(), rnd())
-        });
+        let p: [glam::Vec3; LANES] = std::array::from_fn(|_| point());
         let v = Vec3x8::from_lanes(&p);
         let d = sdf.distance_x8(v).to_array();
         let m = sdf.material_x8(v);
