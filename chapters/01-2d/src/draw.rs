@@ -4,7 +4,8 @@
 //! scene evaluation per pixel and no allocation per pixel. Lines are antialiased from the
 //! distance itself: a line at distance level `c` covers the pixels where `|d - c|` is below
 //! about one pixel, with a smoothstep over the pixel size. The march, the markers and the
-//! text are vector graphics drawn over that with tiny-skia.
+//! text are vector graphics drawn with tiny-skia on a transparent layer, at the same time as
+//! the field, and laid over it as the frame is written ([`compose_to_frame`]).
 
 use rayon::prelude::*;
 use sdf_core::shading::heat_colour;
@@ -278,16 +279,33 @@ pub fn draw_panel(pixmap: &mut Pixmap, view: &View, lines: &[&str]) {
     }
 }
 
-/// Copy the opaque pixmap into `0x00RRGGBB` words, rows in parallel. `pixels` must hold
-/// exactly the pixmap's pixels; a mismatch copies the common prefix.
-pub fn copy_to_frame(pixmap: &Pixmap, pixels: &mut [u32]) {
-    let w = pixmap.width() as usize;
+/// Lay the premultiplied `overlay` over the opaque `field` (source-over, `o + f·(255 − oₐ)/255`
+/// per channel, rounded) and write the result as `0x00RRGGBB` words, rows in parallel.
+/// Transparent overlay pixels (most of them) copy the field. `pixels` must hold exactly the
+/// pixmaps' pixels; a mismatch writes the common prefix.
+pub fn compose_to_frame(field: &Pixmap, overlay: &Pixmap, pixels: &mut [u32]) {
+    let w = field.width() as usize;
     pixels
         .par_chunks_mut(w)
-        .zip(pixmap.pixels().par_chunks(w))
-        .for_each(|(dst, src)| {
-            for (d, s) in dst.iter_mut().zip(src) {
-                *d = (u32::from(s.red()) << 16) | (u32::from(s.green()) << 8) | u32::from(s.blue());
+        .zip(field.pixels().par_chunks(w))
+        .zip(overlay.pixels().par_chunks(w))
+        .for_each(|((dst, src), over)| {
+            for ((d, s), o) in dst.iter_mut().zip(src).zip(over) {
+                let (r, g, b) = match o.alpha() {
+                    0 => (s.red(), s.green(), s.blue()),
+                    a => {
+                        let keep = 255 - u32::from(a);
+                        let over = |o: u8, f: u8| {
+                            (u32::from(o) + (u32::from(f) * keep + 127) / 255).min(255) as u8
+                        };
+                        (
+                            over(o.red(), s.red()),
+                            over(o.green(), s.green()),
+                            over(o.blue(), s.blue()),
+                        )
+                    }
+                };
+                *d = (u32::from(r) << 16) | (u32::from(g) << 8) | u32::from(b);
             }
         });
 }

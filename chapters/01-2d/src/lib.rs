@@ -29,7 +29,8 @@ pub const K_RANGE: (f32, f32) = (0.1, 4.0);
 /// How far an arrow key moves the ray start, world units.
 pub const START_STEP: f32 = 0.5;
 
-/// The chapter: the 2D scene, its view, the demo ray and the pixmap it is drawn into.
+/// The chapter: the 2D scene, its view, the demo ray and the two pixmaps it is drawn into
+/// (the field, and the march and text drawn on a transparent layer over it).
 pub struct Basics2d {
     /// The scene of the last frame.
     pub scene: Scene2d,
@@ -57,6 +58,7 @@ pub struct Basics2d {
     /// Animation time of the last frame, seconds.
     pub time: f32,
     pixmap: Pixmap,
+    overlay: Pixmap,
 }
 
 impl Basics2d {
@@ -65,6 +67,7 @@ impl Basics2d {
         args.common.validate()?;
         let (w, h) = (args.common.width, args.common.height);
         let pixmap = Pixmap::new(w, h).ok_or_else(|| format!("cannot allocate a {w}x{h} image"))?;
+        let overlay = pixmap.clone();
         let view = View::new(w, h);
         if let Some(k) = args.smooth {
             if !(k > 0.0 && k.is_finite()) {
@@ -101,6 +104,7 @@ impl Basics2d {
             ray: DemoRay::default(),
             time: args.common.time,
             pixmap,
+            overlay,
         };
         chapter.update(args.common.time);
         Ok(chapter)
@@ -152,25 +156,32 @@ impl Basics2d {
         ]
     }
 
-    /// Draw the last traced state into the pixmap and copy it into `frame`.
+    /// Draw the last traced state and compose it into `frame`. The field (every pixel, in
+    /// parallel) and the vector overlay (the march and the panel, tiny-skia, one thread) do
+    /// not depend on each other, so they are drawn at the same time: the overlay goes onto a
+    /// transparent layer while the field's rows fill the other cores, and the layer is laid
+    /// over the field (source-over) as the frame is written.
     fn draw(&mut self, frame: &mut Frame, heat: bool) -> Counters {
-        let mut counters = if heat {
-            let settings = self.march;
-            draw::shade_heat(
-                self.pixmap.data_mut(),
-                &self.view,
-                &self.scene,
-                self.start,
-                &settings,
-            )
-        } else {
-            draw::shade_field(self.pixmap.data_mut(), &self.view, &self.scene)
-        };
-        draw::draw_march(&mut self.pixmap, &self.view, &self.ray, heat);
         let lines = self.panel_lines();
         let lines = [lines[0].as_str(), &lines[1], &lines[2]];
-        draw::draw_panel(&mut self.pixmap, &self.view, &lines);
-        draw::copy_to_frame(&self.pixmap, &mut frame.pixels);
+        let (view, scene, start, ray) = (&self.view, &self.scene, self.start, &self.ray);
+        let settings = self.march;
+        let (field, overlay) = (&mut self.pixmap, &mut self.overlay);
+        let (mut counters, ()) = rayon::join(
+            || {
+                if heat {
+                    draw::shade_heat(field.data_mut(), view, scene, start, &settings)
+                } else {
+                    draw::shade_field(field.data_mut(), view, scene)
+                }
+            },
+            || {
+                overlay.fill(tiny_skia::Color::TRANSPARENT);
+                draw::draw_march(overlay, view, ray, heat);
+                draw::draw_panel(overlay, view, &lines);
+            },
+        );
+        draw::compose_to_frame(&self.pixmap, &self.overlay, &mut frame.pixels);
         counters.primary(&self.ray.result);
         counters
     }
@@ -179,7 +190,10 @@ impl Basics2d {
     fn fit(&mut self, frame: &Frame) -> bool {
         if (self.pixmap.width(), self.pixmap.height()) != (frame.width, frame.height) {
             match Pixmap::new(frame.width, frame.height) {
-                Some(p) => self.pixmap = p,
+                Some(p) => {
+                    self.overlay = p.clone();
+                    self.pixmap = p;
+                }
                 None => return false,
             }
             self.view = View::new(frame.width, frame.height);

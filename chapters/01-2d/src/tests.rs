@@ -259,3 +259,31 @@ fn the_view_maps_pixels_to_world_units_y_up() {
     let t = v.exit_distance(Vec2::ZERO, Vec2::X);
     assert!((t - 8.0).abs() < 1e-5);
 }
+
+#[test]
+fn the_overlay_layer_is_laid_over_the_field_source_over() {
+    use tiny_skia::{Color, Pixmap, PremultipliedColorU8};
+    let mut field = Pixmap::new(3, 1).unwrap();
+    field.fill(Color::from_rgba8(200, 100, 0, 255));
+    let mut overlay = Pixmap::new(3, 1).unwrap();
+    // Pixel 0 transparent, pixel 1 opaque blue, pixel 2 white at half alpha (premultiplied).
+    let px = overlay.pixels_mut();
+    px[1] = PremultipliedColorU8::from_rgba(0, 0, 255, 255).unwrap();
+    px[2] = PremultipliedColorU8::from_rgba(128, 128, 128, 128).unwrap();
+    let mut out = [0u32; 3];
+    draw::compose_to_frame(&field, &overlay, &mut out);
+    assert_eq!(out[0], 0x00c8_6400, "transparent: the field");
+    assert_eq!(out[1], 0x0000_00ff, "opaque: the overlay");
+    // 128 + f · 127/255: 200 -> 228, 100 -> 178, 0 -> 128.
+    assert_eq!(out[2], (228 << 16) | (178 << 8) | 128, "half: the mix");
+}
+
+#[test]
+fn the_march_is_drawn_over_the_field() {
+    // The demo ray's start marker (a dark dot) covers the pixel at the start.
+    let (ch, frame, _) = render(&["--time", "1.5"], false);
+    let (x, y) = ch.view.to_pixel(ch.start);
+    let p = frame.pixels[y as usize * frame.width as usize + x as usize];
+    let luma = ((p >> 16) & 255) + ((p >> 8) & 255) + (p & 255);
+    assert!(luma < 3 * 60, "start marker missing: {p:06x}");
+}
