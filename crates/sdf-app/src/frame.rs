@@ -74,6 +74,7 @@ pub fn pack_span(colours: &[Vec3], out: &mut [u32], counters: &mut Counters) {
     let v = Vec3x8::from_lanes(&std::array::from_fn(|i| colours[i.min(n - 1)]));
     // A component is finite exactly when `x - x` is 0 (NaN and ±inf give NaN).
     let zero = F8::ZERO;
+    #[allow(clippy::eq_op)] // `x - x` on purpose: the finiteness test above.
     let finite = (v.x - v.x).cmp_eq(zero) & (v.y - v.y).cmp_eq(zero) & (v.z - v.z).cmp_eq(zero);
     let bad = !(finite.move_mask() as u32) & ((1u32 << n) - 1);
     counters.nonfinite_pixels += u64::from(bad.count_ones());
