@@ -19,17 +19,41 @@
 //! ∇h(p) = A · Σᵢ gainⁱ · Mᵢᵀ ∇n(Mᵢ p)
 //! ```
 //!
-//! **Lipschitz constant.** `|∇n| <= 2 · 15/8 · √2` ([`NOISE_GRADIENT_BOUND`]: each partial is
-//! at most `max u' = 15/8` times a corner difference of at most 2), and a rotation does not
-//! change lengths, so `|∇h| <= L = Σᵢ A·gainⁱ · F·lacunarityⁱ · NOISE_GRADIENT_BOUND`
+//! **Lipschitz constant.** `|∇n| <= 2 · 15/8 = 3.75` ([`NOISE_GRADIENT_BOUND`]), and a rotation
+//! does not change lengths, so `|∇h| <= L = Σᵢ A·gainⁱ · F·lacunarityⁱ · NOISE_GRADIENT_BOUND`
 //! ([`Fbm::lipschitz_bound`]). The terrain march divides by `sqrt(1 + L²)` to turn a height
 //! difference into a safe distance ([`crate::terrain`]).
+//!
+//! Each partial alone is at most `max u' = 15/8` times a corner difference of at most 2, which
+//! gives `3.75 · √2 ≈ 5.30` when both are taken at their maximum. They cannot be at once, and
+//! the bound is 3.75, reached where a cell's corners are `-1, 1` along x and its centre line
+//! is crossed (tested in `noise_gradient_bound_is_tight_and_holds_on_every_corner_pattern`).
+//! The proof, with `gx = (1−v)(b−a) + v(d−c)` and `gz = (1−u)(c−a) + u(d−b)`, so that
+//! `∇n = (u' gx, v' gz)`:
+//!
+//! 1. *The fade's slope is bounded by its value:* `u'² <= (15/8)² · 4u(1−u)`. With
+//!    `w = f(1−f)`: `u' = 30w²` and `u(1−u) = w³ (36w² + 15w + 10)`, so the claim is
+//!    `64w <= 36w² + 15w + 10`, that is `36 (w − 1/4)(w − 10/9) >= 0`, true for `w <= 1/4`
+//!    (equality at `f = 1/2`).
+//! 2. So with `U = 4u(1−u)` and `V = 4v(1−v)` (both in `[0, 1]`):
+//!    `|∇n|² <= (15/8)² · E` where `E = U gx² + V gz²`. For fixed `u, v`, `E` is a convex
+//!    quadratic in the corners `a, b, c, d ∈ [−1, 1]`, so its largest value is at corners
+//!    `±1`. Up to the symmetries of the square and `n → −n`, four patterns remain:
+//!    - all equal: `gx = gz = 0`;
+//!    - an edge (`a = c = −1`, `b = d = 1`): `gx = 2`, `gz = 0`, `E = 4U <= 4`;
+//!    - a checkerboard (`a = d = −1`, `b = c = 1`): `gx = 2(1−2v)`, `gz = 2(1−2u)`, and
+//!      `(1−2u)² = 1 − U`, so `E = 4(U + V − 2UV) = 4(1 − (1−U)(1−V) − UV) <= 4`;
+//!    - one corner apart (`d = −1`, the others 1): `gx = −2v`, `gz = −2u`,
+//!      `E = 16uv (u + v − 2uv)`; with `p = uv` and `u + v <= 1 + p` (as `(1−u)(1−v) >= 0`),
+//!      `E <= 16p(1 − p) <= 4`.
+//! 3. Hence `|∇n|² <= (15/8)² · 4`, `|∇n| <= 3.75`.
 
 use glam::{Mat2, Vec2};
 
-/// Largest `|∇n|` of [`value_noise`]: `2 · 15/8 · √2 ≈ 5.303` (a corner difference of at
-/// most 2, times the quintic fade's largest slope 15/8, on both axes).
-pub const NOISE_GRADIENT_BOUND: f32 = 2.0 * 1.875 * std::f32::consts::SQRT_2;
+/// Largest `|∇n|` of [`value_noise`]: `2 · 15/8 = 3.75`, a corner difference of 2 times the
+/// quintic fade's largest slope 15/8 (tight; the module docs prove that the two partials
+/// cannot both be at their maximum, which would give `3.75 · √2`).
+pub const NOISE_GRADIENT_BOUND: f32 = 2.0 * 1.875;
 
 /// The rotation between octaves iq uses (`[[0.8, -0.6], [0.6, 0.8]]`, about 36.9°).
 pub const OCTAVE_ROTATION: Mat2 = Mat2::from_cols_array(&[0.8, 0.6, -0.6, 0.8]);
@@ -436,6 +460,47 @@ mod tests {
             );
             assert!(max <= bound, "{octaves} octaves: {max} > {bound}");
         }
+    }
+
+    /// A check of the proof in the module docs, not the proof: its lemma and its final
+    /// inequality on a fine grid of the cell, for all 16 corner patterns, and the bound
+    /// reached on the edge pattern.
+    #[test]
+    fn noise_gradient_bound_is_tight_and_holds_on_every_corner_pattern() {
+        const N: u32 = 400;
+        let grid = |i: u32| f64::from(i) / f64::from(N);
+        let fade64 = |f: f64| {
+            (
+                f * f * f * (f * (f * 6.0 - 15.0) + 10.0),
+                30.0 * f * f * (1.0 - f) * (1.0 - f),
+            )
+        };
+        // The lemma: u'² <= (15/8)² · 4u(1−u), with equality at f = 1/2.
+        for i in 0..=N {
+            let (u, du) = fade64(grid(i));
+            assert!(du * du <= 1.875 * 1.875 * 4.0 * u * (1.0 - u) + 1e-12, "f = {}", grid(i));
+        }
+        let (u, du) = fade64(0.5);
+        assert!((du * du - 1.875 * 1.875 * 4.0 * u * (1.0 - u)).abs() < 1e-12);
+        // |∇n| over the cell for every pattern of corners ±1.
+        let mut largest = 0.0f64;
+        for pattern in 0..16u32 {
+            let c = |k: u32| if pattern & (1 << k) != 0 { 1.0 } else { -1.0 };
+            let (a, b, cc, d) = (c(0), c(1), c(2), c(3));
+            for i in 0..=N {
+                let (u, du) = fade64(grid(i));
+                for j in 0..=N {
+                    let (v, dv) = fade64(grid(j));
+                    let gx = (1.0 - v) * (b - a) + v * (d - cc);
+                    let gz = (1.0 - u) * (cc - a) + u * (d - b);
+                    let e = 4.0 * u * (1.0 - u) * gx * gx + 4.0 * v * (1.0 - v) * gz * gz;
+                    assert!(e <= 4.0 + 1e-9, "E = {e} for {pattern:04b} at {i}, {j}");
+                    largest = largest.max((du * gx).hypot(dv * gz));
+                }
+            }
+        }
+        assert!(largest <= f64::from(NOISE_GRADIENT_BOUND) + 1e-9, "{largest}");
+        assert!(largest >= f64::from(NOISE_GRADIENT_BOUND) - 1e-9, "not reached: {largest}");
     }
 
     #[test]
