@@ -5,6 +5,10 @@
 //! march eight at once (`render/reflect.rs`). Both repeat the plain operations in the same
 //! order, so the pixels and the counters equal the plain per-pixel loop bit for bit, for
 //! every number of bounces, with and without Fresnel, at several times (the sphere moves).
+//!
+//! Its shadow rays skip the empty middle (`MirrorRoom::empty_middle`,
+//! `sdf_core::accel::EmptySpace`): that frame equals the one whose shadow rays march the whole
+//! way within `Tolerance::STRICT_RENDER`, with the same camera and reflection rays.
 
 use sdf_app::{Counters, Frame};
 use sdf_core::accel::set_textbook;
@@ -13,6 +17,15 @@ use sdf_core::scene::Scene;
 use sdf_core::scenes::MirrorRoom;
 use sdf_core::shading::PixelShader;
 use sdf_core::Sdf;
+use sdf_tests::golden::{compare, frame_image, Tolerance};
+
+/// `set_textbook` switches the fast paths off for the whole process: the tests of this file
+/// take turns, so that one test's textbook frame does not change another's render.
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    LOCK.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
 
 const W: u32 = 160;
 const H: u32 = 90;
@@ -46,6 +59,7 @@ fn assert_packets_equal_plain<S: Sdf>(scene: &Scene<S>, label: &str) {
 
 #[test]
 fn mirror_room_packets_equal_the_plain_loop_bit_for_bit() {
+    let _turn = serial();
     for time in [0.0, 1.0, 4.3] {
         for bounces in [0, 1, 2, 3] {
             let scene = MirrorRoom::scene(time, bounces);
@@ -59,6 +73,7 @@ fn mirror_room_packets_equal_the_plain_loop_bit_for_bit() {
 
 #[test]
 fn mirror_room_packets_equal_the_plain_loop_on_a_short_step_budget() {
+    let _turn = serial();
     // Many rays of every kind run out of steps: the stream march's budget per lane.
     for (steps, relative) in [(12, 0.0), (40, 1e-3)] {
         let mut scene = MirrorRoom::scene(1.0, 2);
@@ -70,6 +85,7 @@ fn mirror_room_packets_equal_the_plain_loop_on_a_short_step_budget() {
 
 #[test]
 fn mirror_room_with_fog_and_soft_shadows_equals_the_plain_loop() {
+    let _turn = serial();
     use sdf_core::scene::{Fog, Shadows};
     let mut scene = MirrorRoom::scene(1.0, 2);
     scene.effects.fog = Some(Fog::Exponential {
@@ -81,10 +97,80 @@ fn mirror_room_with_fog_and_soft_shadows_equals_the_plain_loop() {
     assert_packets_equal_plain(&scene, "fog, soft and improved shadows");
 }
 
+/// Shadow rays skipping the room's empty middle (`Sdf::empty_space` through the layout)
+/// against shadow rays marched all the way: the same camera and reflection rays, fewer shadow
+/// evaluations, the same image within the golden tolerance (a shadow ray's answer changes only
+/// where it grazes a surface within the epsilon).
+fn assert_skipping_shadows_equals_marching_them(scene: &Scene<MirrorRoom>, label: &str) {
+    let fast = SceneShader::new(scene);
+    assert!(fast.march_less && scene.sdf.empty_space().is_some());
+    let (fast_img, fc) = render_packets(&fast);
+    let plain = SceneShader::new(scene).with_march_less(false);
+    let (plain_img, pc) = render_packets(&plain);
+    let cmp = compare(
+        &frame_image(&fast_img),
+        &frame_image(&plain_img),
+        &Tolerance::STRICT_RENDER,
+    );
+    assert!(cmp.within(&Tolerance::STRICT_RENDER), "{label}: {cmp:?}");
+    assert_eq!(fc.nonfinite_pixels, 0, "{label}");
+    assert_eq!(
+        (
+            fc.primary_steps,
+            fc.reflection_rays,
+            fc.reflection_evals,
+            fc.shadow_rays
+        ),
+        (
+            pc.primary_steps,
+            pc.reflection_rays,
+            pc.reflection_evals,
+            pc.shadow_rays
+        ),
+        "{label}: only the shadow rays march less"
+    );
+    assert!(
+        fc.shadow_evals * 3 < pc.shadow_evals * 2,
+        "{label}: {fc:?} {pc:?}"
+    );
+}
+
+#[test]
+fn mirror_room_shadows_skip_the_empty_middle() {
+    let _turn = serial();
+    for time in [0.0, 1.0, 4.3] {
+        for bounces in [0, 2, 3] {
+            let scene = MirrorRoom::scene(time, bounces);
+            assert_skipping_shadows_equals_marching_them(
+                &scene,
+                &format!("t={time} bounces={bounces}"),
+            );
+        }
+    }
+    // From outside the room (the orbit camera can be zoomed out): the solid walls, as the
+    // plain loop sees them.
+    let mut outside = MirrorRoom::scene(1.0, 2);
+    outside.camera = sdf_core::camera::OrbitCamera::from_eye(
+        glam::Vec3::new(0.0, 0.6, -9.0),
+        glam::Vec3::ZERO,
+        1.2,
+    )
+    .camera()
+    .unwrap();
+    let shader = SceneShader::new(&outside);
+    let (fast, _) = render_packets(&shader);
+    set_textbook(true);
+    let (book, _) = render_packets(&shader);
+    set_textbook(false);
+    assert!(fast.pixels == book.pixels, "camera outside the room");
+}
+
 #[test]
 fn chapter_five_default_frame_on_both_paths() {
+    let _turn = serial();
     // The chapter's own scene (2 bounces at its default time), and the textbook switch: with
-    // every fast path off the frame is the same, and so are its counters.
+    // every fast path off (no packets, shadow rays marched through the whole room) the frame is
+    // the same within the golden tolerance, and costs more evaluations.
     let args = <ch05_reflections::Args as clap::Parser>::parse_from(["ch05-reflections"]);
     let demo = ch05_reflections::Demo::new(&args).unwrap();
     let shader = SceneShader::new(&demo.scene);
@@ -92,6 +178,16 @@ fn chapter_five_default_frame_on_both_paths() {
     set_textbook(true);
     let (book, bc) = render_packets(&shader);
     set_textbook(false);
-    assert_eq!(fc, bc);
-    assert!(fast.pixels == book.pixels);
+    let cmp = compare(
+        &frame_image(&fast),
+        &frame_image(&book),
+        &Tolerance::STRICT_RENDER,
+    );
+    assert!(cmp.within(&Tolerance::STRICT_RENDER), "{cmp:?}");
+    assert!(
+        fc.sdf_evals < bc.sdf_evals,
+        "{} vs {}",
+        fc.sdf_evals,
+        bc.sdf_evals
+    );
 }

@@ -24,6 +24,9 @@ use crate::ray::Ray;
 use crate::sdf::Sdf;
 use crate::shadows::{shadow_ray, ShadowRay};
 
+mod empty;
+pub use empty::{empty_space_violation, march_x8_skipping, Ball, EmptySpace};
+
 static TEXTBOOK: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// Switch every fast path off (packets, layouts) or back on, process-wide: with `true` the
@@ -263,11 +266,18 @@ pub fn march_layout_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
 ) -> [MarchResult; LANES] {
     let reach = [settings.max_distance; LANES];
-    march_layout_until_x8(sdf, layout, rays, active, settings, &reach)
+    let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
+    march_layout_into_x8(sdf, layout, rays, active, settings, &reach, &mut out);
+    out
 }
 
-/// [`march_layout_x8`] with a maximum distance per lane (`reach[i]` replaces
-/// `settings.max_distance` for ray `i`), as shadow rays toward point lights need.
+/// [`march_layout_x8`] for shadow rays: a maximum distance per lane (`reach[i]` replaces
+/// `settings.max_distance` for ray `i`, as rays toward point lights need), and the scene's
+/// [`Sdf::empty_space`] skipped ([`march_x8_skipping`]). A shadow ray's answer is only
+/// *whether* something is in the way: nothing is in the empty space, so skipping it leaves
+/// the outcome as it was (the `t` of a hit moves within the epsilon, and a shadow ray does not
+/// use it). Rays whose hit point is shaded are not skipped: their `t` feeds the normal and
+/// the next rays, and a scene of mirrors turns that epsilon into visible changes.
 #[must_use]
 pub fn march_layout_until_x8<S: Sdf + ?Sized>(
     sdf: &S,
@@ -278,16 +288,43 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
     reach: &[f32; LANES],
 ) -> [MarchResult; LANES] {
     let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
-    march_layout_into_x8(sdf, layout, rays, active, settings, reach, &mut out);
+    let space = sdf.empty_space();
+    march_layout_pieces_x8(
+        sdf,
+        layout,
+        space.as_ref(),
+        rays,
+        active,
+        settings,
+        reach,
+        &mut out,
+    );
     out
 }
 
-/// [`march_layout_until_x8`] into `out` (every lane is written): the caller reads its lanes
-/// where the march wrote them, instead of copying a returned array whose narrow stores a wide
-/// copy would stall on.
+/// [`march_layout_x8`] with a maximum distance per lane (`reach[i]` replaces
+/// `settings.max_distance` for ray `i`), into `out` (every lane is written): the caller reads
+/// its lanes where the march wrote them, instead of copying a returned array whose narrow
+/// stores a wide copy would stall on.
 pub fn march_layout_into_x8<S: Sdf + ?Sized>(
     sdf: &S,
     layout: &Layout,
+    rays: &[Ray; LANES],
+    active: u32,
+    settings: &MarchSettings,
+    reach: &[f32; LANES],
+    out: &mut [MarchResult; LANES],
+) {
+    march_layout_pieces_x8(sdf, layout, None, rays, active, settings, reach, out);
+}
+
+/// [`march_layout_into_x8`], skipping `space` when given.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn march_layout_pieces_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    space: Option<&EmptySpace>,
     rays: &[Ray; LANES],
     active: u32,
     settings: &MarchSettings,
@@ -333,7 +370,10 @@ pub fn march_layout_into_x8<S: Sdf + ?Sized>(
     }
     let (starts, ends) = (t0, t1.fast_min(limit));
     if marched != 0 {
-        let inside = march_x8_between(sdf, o, d, starts, ends, marched, settings);
+        let inside = match space {
+            Some(space) => march_x8_skipping(sdf, space, o, d, starts, ends, marched, settings),
+            None => march_x8_between(sdf, o, d, starts, ends, marched, settings),
+        };
         for (i, r) in inside.results.iter().enumerate() {
             if marched & (1 << i) == 0 {
                 continue;
@@ -359,7 +399,8 @@ pub fn march_layout<S: Sdf + ?Sized>(
         let rays = [*ray; LANES];
         return march_layout_x8(sdf, layout, &rays, 1, settings)[0];
     }
-    // Without a packet form: the same decisions, one ray, the scalar loop inside the box.
+    // Without a packet form: the same decisions, one ray, the scalar loop inside the box
+    // (through the scene's empty space too: skipping it is the packet march's).
     let above = layout.floor.map_or(0.0, |h| ray.origin.y - h);
     if !(above >= 0.0) {
         return march(sdf, ray, settings);
@@ -391,7 +432,9 @@ pub fn march_layout<S: Sdf + ?Sized>(
 }
 
 /// [`crate::shadows::hard_shadow`] through `layout`: the floor and the box instead of the
-/// whole ray (a shadow ray that misses the box costs no evaluation at all).
+/// whole ray (a shadow ray that misses the box costs no evaluation at all), and the scene's
+/// empty space skipped as [`march_layout_until_x8`] skips it (the same answer as a lane of
+/// [`crate::packet::hard_shadows_x8`]).
 #[must_use]
 pub fn hard_shadow_layout<S: Sdf + ?Sized>(
     sdf: &S,
@@ -409,7 +452,11 @@ pub fn hard_shadow_layout<S: Sdf + ?Sized>(
         max_distance: reach,
         ..*settings
     };
-    let r = march_layout(sdf, layout, &ray, &settings);
+    let r = if S::SIMD {
+        march_layout_until_x8(sdf, layout, &[ray; LANES], 1, &settings, &[reach; LANES])[0]
+    } else {
+        march_layout(sdf, layout, &ray, &settings)
+    };
     ShadowRay {
         visibility: match r.outcome {
             Outcome::Hit | Outcome::Inside => 0.0,

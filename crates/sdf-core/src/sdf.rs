@@ -8,7 +8,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{Aabb, EmptySpace, Layout};
 use crate::packet::{Vec3x8, F8, LANES};
 
 /// Index of a material in a scene's material table; `0` is the default material.
@@ -68,6 +68,14 @@ pub trait Sdf: Sync {
     #[inline]
     fn layout_parts(&self) -> &[Aabb] {
         &[]
+    }
+
+    /// Space inside the layout's box known to hold no surface (a room's middle, less a ball
+    /// around what stands in it; see [`crate::accel::EmptySpace`]), or `None` (the default).
+    /// Shadow rays through the layout evaluate nothing there.
+    #[inline]
+    fn empty_space(&self) -> Option<EmptySpace> {
+        None
     }
 
     /// The lanes where, everywhere within `radius` of `p`, the scene's distance is the layout

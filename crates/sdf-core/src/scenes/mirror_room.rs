@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Ball, EmptySpace, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -118,6 +119,28 @@ impl MirrorRoom {
         Vec3::new(0.0, 0.3 * (0.7 * self.time).sin(), 0.0)
     }
 
+    /// The room's empty middle: inside the box `HALF - 0.5` the walls and the cubes are
+    /// farther than that box's boundary (the cubes are cut to the layer outside it), so the
+    /// only surface there is the sphere's, inside the ball of radius `RADIUS + AMP` (the
+    /// wobble moves the surface by at most `AMP`) grown by [`Self::BALL_MARGIN`].
+    #[must_use]
+    pub fn empty_middle(&self) -> EmptySpace {
+        let inner = Self::HALF - Vec3::splat(0.5);
+        EmptySpace {
+            room: Aabb::new(-inner, inner),
+            ball: Ball {
+                centre: self.sphere_centre(),
+                radius: Self::RADIUS + Self::AMP + Self::BALL_MARGIN,
+            },
+        }
+    }
+
+    /// How far the sphere's bounding ball reaches past `RADIUS + AMP`: a march stops where
+    /// the (Lipschitz-divided) distance is below its epsilon, up to `epsilon · lipschitz`
+    /// outside the surface, so the ball holds every point a march with an epsilon up to
+    /// `0.005` can stop at.
+    pub const BALL_MARGIN: f32 = 0.01;
+
     /// The divisor that keeps the wobbling sphere's distance a bound, `1 + AMP · FREQ · √3`.
     #[inline]
     fn lipschitz() -> f32 {
@@ -211,6 +234,22 @@ impl Sdf for MirrorRoom {
             .union(Sample::new(sphere, Self::SPHERE))
     }
 
+    /// The room is solid outside its walls, so no box bounds it the way a layout means (with
+    /// nothing outside): the layout's box is all of space, and the saving is the empty middle
+    /// ([`Self::empty_middle`]), which rays cross without an evaluation.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        Some(Layout {
+            floor: None,
+            bounds: Aabb::new(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX)),
+        })
+    }
+
+    #[inline]
+    fn empty_space(&self) -> Option<EmptySpace> {
+        Some(self.empty_middle())
+    }
+
     const SIMD: bool = true;
 
     #[inline]
@@ -227,8 +266,36 @@ impl Sdf for MirrorRoom {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accel::Aabb;
+    use crate::accel::{empty_space_violation, layout_violation};
     use crate::packet::lane_mismatch;
+
+    #[test]
+    fn the_empty_middle_holds_no_surface_but_the_sphere() {
+        let lipschitz = MirrorRoom::lipschitz();
+        for time in [0.0, 1.0, 2.7, 13.0] {
+            let room = MirrorRoom { time };
+            let space = room.empty_middle();
+            assert_eq!(
+                empty_space_violation(&room, &space, 200_000, lipschitz),
+                None,
+                "at {time}"
+            );
+            // The check can fail: a room reaching into the cubes, a ball too small.
+            let mut wide = space;
+            wide.room = wide.room.grown(0.2);
+            assert!(empty_space_violation(&room, &wide, 200_000, lipschitz).is_some());
+            let mut small = space;
+            small.ball.radius = MirrorRoom::RADIUS;
+            assert!(empty_space_violation(&room, &small, 200_000, lipschitz).is_some());
+        }
+        // The layout's box is all of space: nothing can lie outside it.
+        let layout = MirrorRoom::default().layout().unwrap();
+        let region = Aabb::new(-MirrorRoom::HALF * 2.0, MirrorRoom::HALF * 2.0);
+        assert_eq!(
+            layout_violation(&MirrorRoom::default(), &layout, region, 10_000, 1.0),
+            None
+        );
+    }
 
     #[test]
     fn packet_form_equals_sample_bit_for_bit() {

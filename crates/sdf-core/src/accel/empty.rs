@@ -1,0 +1,221 @@
+//! Empty space is skipped: a hollow room needs no march through its middle.
+//!
+//! A [`crate::accel::Layout`] says where the surfaces *are* (inside a box). A room is the
+//! other way round: its surfaces are the walls all around, and its middle is empty except for
+//! a few objects. [`EmptySpace`] says that: inside the box `room` there is no surface except
+//! inside `ball`. A ray crossing the room then needs no evaluation between where it enters
+//! the room (or starts, inside it) and where it meets the ball (the analytic ray-sphere test)
+//! or leaves the room (the slab test). It is marched only over the pieces of its segment that
+//! may hold a surface: up to where it enters the room, through the ball, and from where it
+//! leaves the room on ([`march_x8_skipping`]).
+//!
+//! A scene offers this with [`crate::Sdf::empty_space`]; the layout march of shadow rays
+//! ([`crate::accel::march_layout_until_x8`], [`crate::accel::hard_shadow_layout`]) then skips
+//! the empty pieces. Only shadow rays: their answer (blocked or not) is the same whether the
+//! empty space is marched or not, while a camera or reflection ray's hit would move within the
+//! march's epsilon, and in a room of mirrors that moves its normal, its reflection and so
+//! visible pixels. The scene's own tests check the claim by sampling
+//! ([`empty_space_violation`]), and the rendered image is tested against the plain loop.
+
+use glam::Vec3;
+use wide::{CmpGe, CmpLe, CmpLt};
+
+use super::Aabb;
+use crate::march::{MarchResult, MarchSettings, Outcome};
+use crate::packet::{march_x8_between, MarchX8, Vec3x8, F8, LANES};
+use crate::sdf::Sdf;
+
+/// A ball: the points within `radius` of `centre`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ball {
+    /// Centre.
+    pub centre: Vec3,
+    /// Radius.
+    pub radius: f32,
+}
+
+impl Ball {
+    /// The part `t0 ..= t1` (with `t0 >= 0`) of eight rays `o + t·d` inside the ball, and the
+    /// mask of the lanes that meet it: the roots of `|o + t·d - c|² = r²`.
+    #[inline]
+    #[must_use]
+    pub fn ray_interval_x8(&self, o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
+        let q = o - self.centre;
+        let a = d.dot(d);
+        let b = q.dot(d);
+        let c = q.dot(q) - F8::splat(self.radius * self.radius);
+        let disc = b * b - a * c;
+        let s = disc.fast_max(F8::ZERO).sqrt();
+        let t0 = ((-b - s) / a).fast_max(F8::ZERO);
+        let t1 = (-b + s) / a;
+        let meets = disc.cmp_ge(F8::ZERO) & t1.cmp_ge(F8::ZERO) & a.cmp_ge(F8::splat(1e-30));
+        (t0, t1, meets.move_mask() as u32)
+    }
+
+    /// Whether `p` is inside (or on) the ball.
+    #[must_use]
+    pub fn contains(&self, p: Vec3) -> bool {
+        (p - self.centre).length() <= self.radius
+    }
+}
+
+/// Space a scene knows to be empty: inside the box `room` every surface lies inside `ball`
+/// (a radius of 0 for a room with nothing in it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmptySpace {
+    /// The box; its inside, less the ball, holds no surface.
+    pub room: Aabb,
+    /// The one region inside the box that may hold surfaces.
+    pub ball: Ball,
+}
+
+impl EmptySpace {
+    /// The pieces of the segments `start ..= end` of eight rays that may hold a surface, in
+    /// the order the rays meet them: before the room, through the ball, after the room. A
+    /// piece `(lo, hi)` is empty in the lanes where `!(lo < hi)`.
+    #[inline]
+    #[must_use]
+    pub fn pieces_x8(&self, o: Vec3x8, d: Vec3x8, start: F8, end: F8) -> [(F8, F8); 3] {
+        let inf = F8::splat(f32::INFINITY);
+        let (ra, rb, _) = self.room.ray_interval_x8(o, d);
+        let in_room = ra.cmp_le(rb);
+        let (ra, rb) = (in_room.blend(ra, inf), in_room.blend(rb, inf));
+        let (ba, bb, _) = self.ball.ray_interval_x8(o, d);
+        let in_ball = ba.cmp_lt(bb);
+        let (ba, bb) = (in_ball.blend(ba, inf), in_ball.blend(bb, -inf));
+        [
+            (start, ra.fast_min(end)),
+            (
+                ba.fast_max(ra).fast_max(start),
+                bb.fast_min(rb).fast_min(end),
+            ),
+            (rb.fast_max(start), end),
+        ]
+    }
+}
+
+/// [`march_x8_between`] over `start ..= end` of each lane's ray, skipping the pieces that
+/// `space` says are empty ([`EmptySpace::pieces_x8`]): each piece that may hold a surface is
+/// marched in turn (with the whole step budget) until one stops the ray; a ray that passes
+/// all of them is a [`Outcome::Miss`]. Steps and evaluations are the sums over the pieces.
+/// Each lane's result depends on its own ray only.
+#[allow(clippy::too_many_arguments)]
+#[must_use]
+pub fn march_x8_skipping<S: Sdf + ?Sized>(
+    sdf: &S,
+    space: &EmptySpace,
+    o: Vec3x8,
+    d: Vec3x8,
+    start: F8,
+    end: F8,
+    active: u32,
+    settings: &MarchSettings,
+) -> MarchX8 {
+    let ends = end.to_array();
+    let mut results: [MarchResult; LANES] =
+        std::array::from_fn(|i| MarchResult::stopped(Outcome::Miss, ends[i], 0, f32::MAX));
+    let mut going = active & ((1 << LANES) - 1);
+    let mut packet_evals = 0;
+    for (lo, hi) in space.pieces_x8(o, d, start, end) {
+        let marched = going & lo.cmp_lt(hi).move_mask() as u32;
+        if marched == 0 {
+            continue;
+        }
+        let piece = march_x8_between(sdf, o, d, lo, hi, marched, settings);
+        packet_evals += piece.packet_evals;
+        for (i, (r, p)) in results.iter_mut().zip(&piece.results).enumerate() {
+            if marched & (1 << i) == 0 {
+                continue;
+            }
+            let (steps, evals) = (r.steps + p.steps, r.evals + p.evals);
+            *r = *p;
+            r.steps = steps;
+            r.evals = evals;
+            if p.outcome != Outcome::Miss {
+                going &= !(1 << i);
+            }
+        }
+    }
+    // A ray that passed every piece: a miss at the end of its segment.
+    for (i, r) in results.iter_mut().enumerate() {
+        if going & (1 << i) != 0 && r.outcome == Outcome::Miss {
+            r.t = ends[i];
+        }
+    }
+    MarchX8 {
+        results,
+        packet_evals,
+    }
+}
+
+/// Look for a point that breaks `space` as a claim about `sdf`: sample `n` points of its room
+/// outside its ball and return the first where the scene's distance times `lipschitz` (the
+/// factor a scene divides its field by, 1 for an exact field) is smaller than the distance to
+/// the nearest place a surface may be (the room's boundary or the ball), i.e. where a surface
+/// could lie in the empty space. `None` when every sample is consistent. For tests.
+#[must_use]
+pub fn empty_space_violation<S: Sdf + ?Sized>(
+    sdf: &S,
+    space: &EmptySpace,
+    n: u32,
+    lipschitz: f32,
+) -> Option<(Vec3, f32, f32)> {
+    let mut point = super::sample_points(space.room, 0x85eb_ca6b);
+    let (room, ball) = (space.room, space.ball);
+    for _ in 0..n {
+        let p = point();
+        if ball.contains(p) {
+            continue;
+        }
+        let to_wall = (p - room.min).min(room.max - p).min_element();
+        let to_ball = (p - ball.centre).length() - ball.radius;
+        let allowed = to_wall.min(to_ball);
+        let d = sdf.distance(p) * lipschitz;
+        if d < allowed - 1e-5 {
+            return Some((p, d, allowed));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ball_interval_matches_sampling() {
+        let ball = Ball {
+            centre: Vec3::new(0.5, -0.2, 1.0),
+            radius: 1.3,
+        };
+        let mut point =
+            super::super::sample_points(Aabb::new(Vec3::splat(-3.0), Vec3::splat(3.0)), 3);
+        for _ in 0..500 {
+            let o: [Vec3; LANES] = std::array::from_fn(|_| point());
+            let d: [Vec3; LANES] =
+                std::array::from_fn(|_| (point() + Vec3::splat(1e-3)).normalize());
+            let (t0, t1, meets) =
+                ball.ray_interval_x8(Vec3x8::from_lanes(&o), Vec3x8::from_lanes(&d));
+            let (t0, t1) = (t0.to_array(), t1.to_array());
+            for i in 0..LANES {
+                for k in 0..200 {
+                    let t = k as f32 * 0.05;
+                    let p = o[i] + d[i] * t;
+                    if (p - ball.centre).length() < ball.radius - 1e-4 {
+                        assert!(meets & (1 << i) != 0, "{i}: {} {}", o[i], d[i]);
+                        assert!(
+                            t >= t0[i] - 1e-4 && t <= t1[i] + 1e-4,
+                            "t={t} {} {}",
+                            t0[i],
+                            t1[i]
+                        );
+                    } else if (p - ball.centre).length() > ball.radius + 1e-4
+                        && meets & (1 << i) != 0
+                    {
+                        assert!(!(t > t0[i] + 1e-4 && t < t1[i] - 1e-4), "t={t} outside");
+                    }
+                }
+            }
+        }
+    }
+}
