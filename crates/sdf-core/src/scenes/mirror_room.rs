@@ -12,7 +12,7 @@ use crate::packet::{round_x8, sd_box_x8, sd_round_box_x8, Vec3x8, F8, LANES};
 use crate::primitives::{sd_box, sd_round_box, sd_sphere};
 use crate::scene::{Effects, Light, Material, Reflections, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
-use wide::CmpLt;
+use wide::{CmpGe, CmpLt};
 
 /// The mirror room at animation time `time` (the sphere wobbles).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -135,6 +135,10 @@ impl MirrorRoom {
         }
     }
 
+    /// No point of a unit cell is farther than this from the cell's rounded cube (a corner:
+    /// `|(0.5 - 0.28)·(1, 1, 1)| - 0.08 ≈ 0.301`), with room for rounding.
+    pub const CUBE_REACH: f32 = 0.31;
+
     /// How far the sphere's bounding ball reaches past `RADIUS + AMP`: a march stops where
     /// the (Lipschitz-divided) distance is below its epsilon, up to `epsilon · lipschitz`
     /// outside the surface, so the ball holds every point a march with an epsilon up to
@@ -157,24 +161,36 @@ impl MirrorRoom {
     /// is monotonic), so where that bound is not below the walls' and cubes' distance the
     /// union keeps theirs and the sphere need not be evaluated: the answer is the same bits.
     /// The other lanes evaluate it with the same `f32::sin` as `sample`, lane by lane.
+    ///
+    /// Deep in the room (`near_walls` at least [`Self::CUBE_REACH`] in every lane) the cubes'
+    /// cut `max(cube, near_walls)` is `near_walls` itself, bit for bit: no point of a cell is
+    /// farther than `CUBE_REACH` from its cube. And the walls' `-sd_box(p, HALF)` is larger
+    /// than `near_walls`, `-sd_box(p, HALF - 0.5)`, so the union keeps the cubes' value. There
+    /// the cells and the walls need not be evaluated: rays crossing the room's middle cost a
+    /// box distance (and the sphere where it is near).
     #[inline]
     fn sample_x8(&self, p: Vec3x8) -> (F8, F8) {
-        let walls = -sd_box_x8(p, Self::HALF);
-        // `op_repeat(p, 1)`: `p - 1 · round(p / 1)` is `p - round(p)` exactly.
-        let cell = Vec3x8 {
-            x: p.x - round_x8(p.x),
-            y: p.y - round_x8(p.y),
-            z: p.z - round_x8(p.z),
-        };
-        let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
         let near_walls = -sd_box_x8(p, Self::HALF - Vec3::splat(0.5));
-        let cubes = cubes.fast_max(near_walls);
-        let nearer = cubes.cmp_lt(walls);
-        let mut d = nearer.blend(cubes, walls);
-        let mut id = nearer.blend(
-            F8::splat(f32::from(Self::CUBE)),
-            F8::splat(f32::from(Self::WALL)),
-        );
+        let cube = F8::splat(f32::from(Self::CUBE));
+        let (mut d, mut id) = if near_walls.cmp_ge(F8::splat(Self::CUBE_REACH)).move_mask() == 0xff
+        {
+            (near_walls, cube)
+        } else {
+            let walls = -sd_box_x8(p, Self::HALF);
+            // `op_repeat(p, 1)`: `p - 1 · round(p / 1)` is `p - round(p)` exactly.
+            let cell = Vec3x8 {
+                x: p.x - round_x8(p.x),
+                y: p.y - round_x8(p.y),
+                z: p.z - round_x8(p.z),
+            };
+            let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
+            let cubes = cubes.fast_max(near_walls);
+            let nearer = cubes.cmp_lt(walls);
+            (
+                nearer.blend(cubes, walls),
+                nearer.blend(cube, F8::splat(f32::from(Self::WALL))),
+            )
+        };
         let centre = self.sphere_centre();
         let q = p - centre;
         let lipschitz = F8::splat(Self::lipschitz());
@@ -304,6 +320,13 @@ mod tests {
             // The whole room, a little beyond its walls, and the sphere's neighbourhood.
             let all = Aabb::new(-MirrorRoom::HALF - 0.5, MirrorRoom::HALF + 0.5);
             assert_eq!(lane_mismatch(&room, all, 20_000), None, "room at {time}");
+            // Around where the cells and walls are skipped (`CUBE_REACH` inside the cut).
+            let deep = MirrorRoom::HALF - Vec3::splat(0.5 + MirrorRoom::CUBE_REACH - 0.2);
+            assert_eq!(
+                lane_mismatch(&room, Aabb::new(-deep, deep), 100_000),
+                None,
+                "deep in the room at {time}"
+            );
             let r = MirrorRoom::RADIUS + 2.0 * MirrorRoom::AMP;
             let c = room.sphere_centre();
             let sphere = Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
