@@ -481,6 +481,27 @@ pub fn sample_points(region: Aabb, seed: u32) -> impl FnMut() -> Vec3 {
     move || region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd())
 }
 
+/// The first of `n` points drawn from `point` where the scene's distance times `lipschitz`
+/// is below `allowed(p)` (by more than 1e-5): `(p, distance · lipschitz, allowed)`. Points
+/// where `allowed` is `None` are not checked. The loop of the sampling tests below.
+pub(crate) fn first_violation<S: Sdf + ?Sized>(
+    sdf: &S,
+    n: u32,
+    lipschitz: f32,
+    mut point: impl FnMut() -> Vec3,
+    mut allowed: impl FnMut(Vec3) -> Option<f32>,
+) -> Option<(Vec3, f32, f32)> {
+    for _ in 0..n {
+        let p = point();
+        let Some(allowed) = allowed(p) else { continue };
+        let d = sdf.distance(p) * lipschitz;
+        if d < allowed - 1e-5 {
+            return Some((p, d, allowed));
+        }
+    }
+    None
+}
+
 /// Look for a point that breaks `layout` as a bound of `sdf`: sample `n` points of the box
 /// `region` (outside the layout's box and above its floor) and return the first where the
 /// scene's distance times `lipschitz` (the factor a scene divides its field by, 1 for an
@@ -494,25 +515,16 @@ pub fn layout_violation<S: Sdf + ?Sized>(
     n: u32,
     lipschitz: f32,
 ) -> Option<(Vec3, f32, f32)> {
-    let mut point = sample_points(region, 0x9e37_79b9);
     let b = layout.bounds;
-    for _ in 0..n {
-        let p = point();
+    let point = sample_points(region, 0x9e37_79b9);
+    first_violation(sdf, n, lipschitz, point, |p| {
         if b.contains(p) {
-            continue;
+            return None;
         }
         let to_box = (b.min - p).max(p - b.max).max(Vec3::ZERO).length();
         let to_floor = layout.floor.map_or(f32::INFINITY, |h| p.y - h);
-        if to_floor < 0.0 {
-            continue;
-        }
-        let d = sdf.distance(p) * lipschitz;
-        let allowed = to_box.min(to_floor);
-        if d < allowed - 1e-5 {
-            return Some((p, d, allowed));
-        }
-    }
-    None
+        (to_floor >= 0.0).then(|| to_box.min(to_floor))
+    })
 }
 
 /// [`layout_violation`] for [`Sdf::layout_parts`]: sample `n` points of `region` above the
@@ -528,27 +540,18 @@ pub fn parts_violation<S: Sdf + ?Sized>(
     n: u32,
     lipschitz: f32,
 ) -> Option<(Vec3, f32, f32)> {
-    let mut point = sample_points(region, 0x2545_f491);
-    for _ in 0..n {
-        let p = point();
+    let point = sample_points(region, 0x2545_f491);
+    first_violation(sdf, n, lipschitz, point, |p| {
         if parts.iter().any(|b| b.contains(p)) {
-            continue;
+            return None;
         }
         let to_parts = parts
             .iter()
             .map(|b| (b.min - p).max(p - b.max).max(Vec3::ZERO).length())
             .fold(f32::INFINITY, f32::min);
         let to_floor = floor.map_or(f32::INFINITY, |h| p.y - h);
-        if to_floor < 0.0 {
-            continue;
-        }
-        let d = sdf.distance(p) * lipschitz;
-        let allowed = to_parts.min(to_floor);
-        if d < allowed - 1e-5 {
-            return Some((p, d, allowed));
-        }
-    }
-    None
+        (to_floor >= 0.0).then(|| to_parts.min(to_floor))
+    })
 }
 
 #[cfg(test)]

@@ -160,22 +160,16 @@ pub fn empty_space_violation<S: Sdf + ?Sized>(
     n: u32,
     lipschitz: f32,
 ) -> Option<(Vec3, f32, f32)> {
-    let mut point = super::sample_points(space.room, 0x85eb_ca6b);
     let (room, ball) = (space.room, space.ball);
-    for _ in 0..n {
-        let p = point();
+    let point = super::sample_points(room, 0x85eb_ca6b);
+    super::first_violation(sdf, n, lipschitz, point, |p| {
         if ball.contains(p) {
-            continue;
+            return None;
         }
         let to_wall = (p - room.min).min(room.max - p).min_element();
         let to_ball = (p - ball.centre).length() - ball.radius;
-        let allowed = to_wall.min(to_ball);
-        let d = sdf.distance(p) * lipschitz;
-        if d < allowed - 1e-5 {
-            return Some((p, d, allowed));
-        }
-    }
-    None
+        Some(to_wall.min(to_ball))
+    })
 }
 
 #[cfg(test)]
