@@ -151,6 +151,23 @@ impl MirrorRoom {
         1.0 + Self::AMP * Self::FREQ * 3f32.sqrt()
     }
 
+    /// The wobble `AMP · sin(FREQ q.x + 1.1 t) · sin(FREQ q.y + 0.7 t) · sin(FREQ q.z + 1.3 t)`
+    /// at eight points `q` (relative to the sphere's centre). The sines are `wide`'s
+    /// `f32x8::sin` (a polynomial, within a few ulps of `f32::sin`), clamped to `[-1, 1]` so
+    /// that the wobble stays within `±AMP` as computed; [`Sdf::sample`] takes one lane of it, so
+    /// both forms compute the same bits.
+    #[inline]
+    fn wobble_x8(&self, q: Vec3x8) -> F8 {
+        let t = self.time;
+        let sine = |x: F8, phase: f32| {
+            (F8::splat(Self::FREQ) * x + F8::splat(phase))
+                .sin()
+                .fast_max(-F8::ONE)
+                .fast_min(F8::ONE)
+        };
+        F8::splat(Self::AMP) * sine(q.x, 1.1 * t) * sine(q.y, 0.7 * t) * sine(q.z, 1.3 * t)
+    }
+
     /// [`Sdf::sample`] at eight points: distance and material (as `f32`) per lane, bit for
     /// bit those of `sample`.
     ///
@@ -160,7 +177,8 @@ impl MirrorRoom {
     /// in f32* (the wobble is a product of `AMP` and three sines in `[-1, 1]`, and rounding
     /// is monotonic), so where that bound is not below the walls' and cubes' distance the
     /// union keeps theirs and the sphere need not be evaluated: the answer is the same bits.
-    /// The other lanes evaluate it with the same `f32::sin` as `sample`, lane by lane.
+    /// Where some lane is near it, the sphere is evaluated in all eight lanes at once
+    /// ([`Self::wobble_x8`], which `sample` uses too) and kept in the near lanes.
     ///
     /// Deep in the room (`near_walls` at least [`Self::CUBE_REACH`] in every lane) the cubes'
     /// cut `max(cube, near_walls)` is `near_walls` itself, bit for bit: no point of a cell is
@@ -198,21 +216,8 @@ impl MirrorRoom {
         let bound = (base - F8::splat(Self::AMP)) / lipschitz;
         let near = bound.cmp_lt(d).move_mask() as u32;
         if near != 0 {
-            let t = self.time;
-            let (phase_x, phase_y, phase_z) = (1.1 * t, 0.7 * t, 1.3 * t);
-            let (qx, qy, qz) = (q.x.to_array(), q.y.to_array(), q.z.to_array());
-            let b = base.to_array();
-            let mut sphere = [f32::MAX; LANES];
-            for (i, s) in sphere.iter_mut().enumerate() {
-                if near & (1 << i) != 0 {
-                    let wobble = Self::AMP
-                        * (Self::FREQ * qx[i] + phase_x).sin()
-                        * (Self::FREQ * qy[i] + phase_y).sin()
-                        * (Self::FREQ * qz[i] + phase_z).sin();
-                    *s = (b[i] + wobble) / Self::lipschitz();
-                }
-            }
-            let sphere = F8::from(sphere);
+            let sphere = (base + self.wobble_x8(q)) / lipschitz;
+            let sphere = bound.cmp_lt(d).blend(sphere, F8::splat(f32::MAX));
             let nearer = sphere.cmp_lt(d);
             d = nearer.blend(sphere, d);
             id = nearer.blend(F8::splat(f32::from(Self::SPHERE)), id);
@@ -238,12 +243,8 @@ impl Sdf for MirrorRoom {
         let cubes = op_intersect(cubes, near_walls);
         // The wobbling sphere: displaced, then scaled by its Lipschitz bound.
         let q = p - self.sphere_centre();
-        let t = self.time;
-        let wobble = Self::AMP
-            * (Self::FREQ * q.x + 1.1 * t).sin()
-            * (Self::FREQ * q.y + 0.7 * t).sin()
-            * (Self::FREQ * q.z + 1.3 * t).sin();
-        let lipschitz = 1.0 + Self::AMP * Self::FREQ * 3f32.sqrt();
+        let wobble = self.wobble_x8(Vec3x8::splat(q)).to_array()[0];
+        let lipschitz = Self::lipschitz();
         let sphere = (sd_sphere(q, Self::RADIUS) + wobble) / lipschitz;
         Sample::new(walls, Self::WALL)
             .union(Sample::new(cubes, Self::CUBE))
