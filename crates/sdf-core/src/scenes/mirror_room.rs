@@ -152,20 +152,37 @@ impl MirrorRoom {
     }
 
     /// The wobble `AMP · sin(FREQ q.x + 1.1 t) · sin(FREQ q.y + 0.7 t) · sin(FREQ q.z + 1.3 t)`
-    /// at eight points `q` (relative to the sphere's centre). The sines are `wide`'s
-    /// `f32x8::sin` (a polynomial, within a few ulps of `f32::sin`), clamped to `[-1, 1]` so
-    /// that the wobble stays within `±AMP` as computed; [`Sdf::sample`] takes one lane of it, so
-    /// both forms compute the same bits.
+    /// at eight points `q` (relative to the sphere's centre), [`Self::wobble_x8_with`].
     #[inline]
     fn wobble_x8(&self, q: Vec3x8) -> F8 {
         let t = self.time;
+        let phase = Vec3::new(1.1 * t, 0.7 * t, 1.3 * t);
+        Self::wobble_x8_with(q, Self::AMP, Self::FREQ, phase)
+    }
+
+    /// A product-of-sines displacement at eight points,
+    /// `amp · sin(freq q.x + phase.x) · sin(freq q.y + phase.y) · sin(freq q.z + phase.z)`,
+    /// its gradient at most `amp · freq · √3`. The sines are `wide`'s `f32x8::sin` (a
+    /// polynomial, within a few ulps of `f32::sin`) in all eight lanes, clamped to `[-1, 1]`
+    /// so that the value stays within `±amp` as computed. [`Self::wobble`] is one lane of it,
+    /// so the scalar and the packet forms (and a scene file's `Wobble`) compute the same bits.
+    #[inline]
+    #[must_use]
+    pub fn wobble_x8_with(q: Vec3x8, amp: f32, freq: f32, phase: Vec3) -> F8 {
         let sine = |x: F8, phase: f32| {
-            (F8::splat(Self::FREQ) * x + F8::splat(phase))
+            (F8::splat(freq) * x + F8::splat(phase))
                 .sin()
                 .fast_max(-F8::ONE)
                 .fast_min(F8::ONE)
         };
-        F8::splat(Self::AMP) * sine(q.x, 1.1 * t) * sine(q.y, 0.7 * t) * sine(q.z, 1.3 * t)
+        F8::splat(amp) * sine(q.x, phase.x) * sine(q.y, phase.y) * sine(q.z, phase.z)
+    }
+
+    /// [`Self::wobble_x8_with`] at one point.
+    #[inline]
+    #[must_use]
+    pub fn wobble(q: Vec3, amp: f32, freq: f32, phase: Vec3) -> f32 {
+        Self::wobble_x8_with(Vec3x8::splat(q), amp, freq, phase).to_array()[0]
     }
 
     /// [`Sdf::sample`] at eight points: distance and material (as `f32`) per lane, bit for
@@ -243,7 +260,13 @@ impl Sdf for MirrorRoom {
         let cubes = op_intersect(cubes, near_walls);
         // The wobbling sphere: displaced, then scaled by its Lipschitz bound.
         let q = p - self.sphere_centre();
-        let wobble = self.wobble_x8(Vec3x8::splat(q)).to_array()[0];
+        let t = self.time;
+        let wobble = Self::wobble(
+            q,
+            Self::AMP,
+            Self::FREQ,
+            Vec3::new(1.1 * t, 0.7 * t, 1.3 * t),
+        );
         let lipschitz = Self::lipschitz();
         let sphere = (sd_sphere(q, Self::RADIUS) + wobble) / lipschitz;
         Sample::new(walls, Self::WALL)

@@ -243,10 +243,8 @@ impl Program {
                     phase,
                     lipschitz,
                 } => {
-                    let w = amp
-                        * (freq * p.x + phase.x).sin()
-                        * (freq * p.y + phase.y).sin()
-                        * (freq * p.z + phase.z).sin();
+                    // The mirror room's wobble, the same polynomial sines bit for bit.
+                    let w = sdf_core::scenes::MirrorRoom::wobble(p, amp, freq, phase);
                     acc.set((acc.d() + w) / lipschitz);
                     continue;
                 }
