@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use crate::accel::{Aabb, Ball, EmptySpace, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -11,7 +12,7 @@ use crate::packet::{round_x8, sd_box_x8, sd_round_box_x8, Vec3x8, F8, LANES};
 use crate::primitives::{sd_box, sd_round_box, sd_sphere};
 use crate::scene::{Effects, Light, Material, Reflections, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
-use wide::CmpLt;
+use wide::{CmpGe, CmpLt};
 
 /// The mirror room at animation time `time` (the sphere wobbles).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -118,10 +119,70 @@ impl MirrorRoom {
         Vec3::new(0.0, 0.3 * (0.7 * self.time).sin(), 0.0)
     }
 
+    /// The room's empty middle: inside the box `HALF - 0.5` the walls and the cubes are
+    /// farther than that box's boundary (the cubes are cut to the layer outside it), so the
+    /// only surface there is the sphere's, inside the ball of radius `RADIUS + AMP` (the
+    /// wobble moves the surface by at most `AMP`) grown by [`Self::BALL_MARGIN`].
+    #[must_use]
+    pub fn empty_middle(&self) -> EmptySpace {
+        let inner = Self::HALF - Vec3::splat(0.5);
+        EmptySpace {
+            room: Aabb::new(-inner, inner),
+            ball: Ball {
+                centre: self.sphere_centre(),
+                radius: Self::RADIUS + Self::AMP + Self::BALL_MARGIN,
+            },
+        }
+    }
+
+    /// No point of a unit cell is farther than this from the cell's rounded cube (a corner:
+    /// `|(0.5 - 0.28)·(1, 1, 1)| - 0.08 ≈ 0.301`), with room for rounding.
+    pub const CUBE_REACH: f32 = 0.31;
+
+    /// How far the sphere's bounding ball reaches past `RADIUS + AMP`: a march stops where
+    /// the (Lipschitz-divided) distance is below its epsilon, up to `epsilon · lipschitz`
+    /// outside the surface, so the ball holds every point a march with an epsilon up to
+    /// `0.005` can stop at.
+    pub const BALL_MARGIN: f32 = 0.01;
+
     /// The divisor that keeps the wobbling sphere's distance a bound, `1 + AMP · FREQ · √3`.
     #[inline]
     fn lipschitz() -> f32 {
         1.0 + Self::AMP * Self::FREQ * 3f32.sqrt()
+    }
+
+    /// The wobble `AMP · sin(FREQ q.x + 1.1 t) · sin(FREQ q.y + 0.7 t) · sin(FREQ q.z + 1.3 t)`
+    /// at eight points `q` (relative to the sphere's centre), [`Self::wobble_x8_with`].
+    #[inline]
+    fn wobble_x8(&self, q: Vec3x8) -> F8 {
+        let t = self.time;
+        let phase = Vec3::new(1.1 * t, 0.7 * t, 1.3 * t);
+        Self::wobble_x8_with(q, Self::AMP, Self::FREQ, phase)
+    }
+
+    /// A product-of-sines displacement at eight points,
+    /// `amp · sin(freq q.x + phase.x) · sin(freq q.y + phase.y) · sin(freq q.z + phase.z)`,
+    /// its gradient at most `amp · freq · √3`. The sines are `wide`'s `f32x8::sin` (a
+    /// polynomial, within a few ulps of `f32::sin`) in all eight lanes, clamped to `[-1, 1]`
+    /// so that the value stays within `±amp` as computed. [`Self::wobble`] is one lane of it,
+    /// so the scalar and the packet forms (and a scene file's `Wobble`) compute the same bits.
+    #[inline]
+    #[must_use]
+    pub fn wobble_x8_with(q: Vec3x8, amp: f32, freq: f32, phase: Vec3) -> F8 {
+        let sine = |x: F8, phase: f32| {
+            (F8::splat(freq) * x + F8::splat(phase))
+                .sin()
+                .fast_max(-F8::ONE)
+                .fast_min(F8::ONE)
+        };
+        F8::splat(amp) * sine(q.x, phase.x) * sine(q.y, phase.y) * sine(q.z, phase.z)
+    }
+
+    /// [`Self::wobble_x8_with`] at one point.
+    #[inline]
+    #[must_use]
+    pub fn wobble(q: Vec3, amp: f32, freq: f32, phase: Vec3) -> f32 {
+        Self::wobble_x8_with(Vec3x8::splat(q), amp, freq, phase).to_array()[0]
     }
 
     /// [`Sdf::sample`] at eight points: distance and material (as `f32`) per lane, bit for
@@ -133,25 +194,38 @@ impl MirrorRoom {
     /// in f32* (the wobble is a product of `AMP` and three sines in `[-1, 1]`, and rounding
     /// is monotonic), so where that bound is not below the walls' and cubes' distance the
     /// union keeps theirs and the sphere need not be evaluated: the answer is the same bits.
-    /// The other lanes evaluate it with the same `f32::sin` as `sample`, lane by lane.
+    /// Where some lane is near it, the sphere is evaluated in all eight lanes at once
+    /// ([`Self::wobble_x8`], which `sample` uses too) and kept in the near lanes.
+    ///
+    /// Deep in the room (`near_walls` at least [`Self::CUBE_REACH`] in every lane) the cubes'
+    /// cut `max(cube, near_walls)` is `near_walls` itself, bit for bit: no point of a cell is
+    /// farther than `CUBE_REACH` from its cube. And the walls' `-sd_box(p, HALF)` is larger
+    /// than `near_walls`, `-sd_box(p, HALF - 0.5)`, so the union keeps the cubes' value. There
+    /// the cells and the walls need not be evaluated: rays crossing the room's middle cost a
+    /// box distance (and the sphere where it is near).
     #[inline]
     fn sample_x8(&self, p: Vec3x8) -> (F8, F8) {
-        let walls = -sd_box_x8(p, Self::HALF);
-        // `op_repeat(p, 1)`: `p - 1 · round(p / 1)` is `p - round(p)` exactly.
-        let cell = Vec3x8 {
-            x: p.x - round_x8(p.x),
-            y: p.y - round_x8(p.y),
-            z: p.z - round_x8(p.z),
-        };
-        let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
         let near_walls = -sd_box_x8(p, Self::HALF - Vec3::splat(0.5));
-        let cubes = cubes.fast_max(near_walls);
-        let nearer = cubes.cmp_lt(walls);
-        let mut d = nearer.blend(cubes, walls);
-        let mut id = nearer.blend(
-            F8::splat(f32::from(Self::CUBE)),
-            F8::splat(f32::from(Self::WALL)),
-        );
+        let cube = F8::splat(f32::from(Self::CUBE));
+        let (mut d, mut id) = if near_walls.cmp_ge(F8::splat(Self::CUBE_REACH)).move_mask() == 0xff
+        {
+            (near_walls, cube)
+        } else {
+            let walls = -sd_box_x8(p, Self::HALF);
+            // `op_repeat(p, 1)`: `p - 1 · round(p / 1)` is `p - round(p)` exactly.
+            let cell = Vec3x8 {
+                x: p.x - round_x8(p.x),
+                y: p.y - round_x8(p.y),
+                z: p.z - round_x8(p.z),
+            };
+            let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
+            let cubes = cubes.fast_max(near_walls);
+            let nearer = cubes.cmp_lt(walls);
+            (
+                nearer.blend(cubes, walls),
+                nearer.blend(cube, F8::splat(f32::from(Self::WALL))),
+            )
+        };
         let centre = self.sphere_centre();
         let q = p - centre;
         let lipschitz = F8::splat(Self::lipschitz());
@@ -159,21 +233,8 @@ impl MirrorRoom {
         let bound = (base - F8::splat(Self::AMP)) / lipschitz;
         let near = bound.cmp_lt(d).move_mask() as u32;
         if near != 0 {
-            let t = self.time;
-            let (phase_x, phase_y, phase_z) = (1.1 * t, 0.7 * t, 1.3 * t);
-            let (qx, qy, qz) = (q.x.to_array(), q.y.to_array(), q.z.to_array());
-            let b = base.to_array();
-            let mut sphere = [f32::MAX; LANES];
-            for (i, s) in sphere.iter_mut().enumerate() {
-                if near & (1 << i) != 0 {
-                    let wobble = Self::AMP
-                        * (Self::FREQ * qx[i] + phase_x).sin()
-                        * (Self::FREQ * qy[i] + phase_y).sin()
-                        * (Self::FREQ * qz[i] + phase_z).sin();
-                    *s = (b[i] + wobble) / Self::lipschitz();
-                }
-            }
-            let sphere = F8::from(sphere);
+            let sphere = (base + self.wobble_x8(q)) / lipschitz;
+            let sphere = bound.cmp_lt(d).blend(sphere, F8::splat(f32::MAX));
             let nearer = sphere.cmp_lt(d);
             d = nearer.blend(sphere, d);
             id = nearer.blend(F8::splat(f32::from(Self::SPHERE)), id);
@@ -200,15 +261,33 @@ impl Sdf for MirrorRoom {
         // The wobbling sphere: displaced, then scaled by its Lipschitz bound.
         let q = p - self.sphere_centre();
         let t = self.time;
-        let wobble = Self::AMP
-            * (Self::FREQ * q.x + 1.1 * t).sin()
-            * (Self::FREQ * q.y + 0.7 * t).sin()
-            * (Self::FREQ * q.z + 1.3 * t).sin();
-        let lipschitz = 1.0 + Self::AMP * Self::FREQ * 3f32.sqrt();
+        let wobble = Self::wobble(
+            q,
+            Self::AMP,
+            Self::FREQ,
+            Vec3::new(1.1 * t, 0.7 * t, 1.3 * t),
+        );
+        let lipschitz = Self::lipschitz();
         let sphere = (sd_sphere(q, Self::RADIUS) + wobble) / lipschitz;
         Sample::new(walls, Self::WALL)
             .union(Sample::new(cubes, Self::CUBE))
             .union(Sample::new(sphere, Self::SPHERE))
+    }
+
+    /// The room is solid outside its walls, so no box bounds it the way a layout means (with
+    /// nothing outside): the layout's box is all of space, and the saving is the empty middle
+    /// ([`Self::empty_middle`]), which rays cross without an evaluation.
+    #[inline]
+    fn layout(&self) -> Option<Layout> {
+        Some(Layout {
+            floor: None,
+            bounds: Aabb::new(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX)),
+        })
+    }
+
+    #[inline]
+    fn empty_space(&self) -> Option<EmptySpace> {
+        Some(self.empty_middle())
     }
 
     const SIMD: bool = true;
@@ -227,8 +306,36 @@ impl Sdf for MirrorRoom {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accel::Aabb;
+    use crate::accel::{empty_space_violation, layout_violation};
     use crate::packet::lane_mismatch;
+
+    #[test]
+    fn the_empty_middle_holds_no_surface_but_the_sphere() {
+        let lipschitz = MirrorRoom::lipschitz();
+        for time in [0.0, 1.0, 2.7, 13.0] {
+            let room = MirrorRoom { time };
+            let space = room.empty_middle();
+            assert_eq!(
+                empty_space_violation(&room, &space, 200_000, lipschitz),
+                None,
+                "at {time}"
+            );
+            // The check can fail: a room reaching into the cubes, a ball too small.
+            let mut wide = space;
+            wide.room = wide.room.grown(0.2);
+            assert!(empty_space_violation(&room, &wide, 200_000, lipschitz).is_some());
+            let mut small = space;
+            small.ball.radius = MirrorRoom::RADIUS;
+            assert!(empty_space_violation(&room, &small, 200_000, lipschitz).is_some());
+        }
+        // The layout's box is all of space: nothing can lie outside it.
+        let layout = MirrorRoom::default().layout().unwrap();
+        let region = Aabb::new(-MirrorRoom::HALF * 2.0, MirrorRoom::HALF * 2.0);
+        assert_eq!(
+            layout_violation(&MirrorRoom::default(), &layout, region, 10_000, 1.0),
+            None
+        );
+    }
 
     #[test]
     fn packet_form_equals_sample_bit_for_bit() {
@@ -237,6 +344,13 @@ mod tests {
             // The whole room, a little beyond its walls, and the sphere's neighbourhood.
             let all = Aabb::new(-MirrorRoom::HALF - 0.5, MirrorRoom::HALF + 0.5);
             assert_eq!(lane_mismatch(&room, all, 20_000), None, "room at {time}");
+            // Around where the cells and walls are skipped (`CUBE_REACH` inside the cut).
+            let deep = MirrorRoom::HALF - Vec3::splat(0.5 + MirrorRoom::CUBE_REACH - 0.2);
+            assert_eq!(
+                lane_mismatch(&room, Aabb::new(-deep, deep), 100_000),
+                None,
+                "deep in the room at {time}"
+            );
             let r = MirrorRoom::RADIUS + 2.0 * MirrorRoom::AMP;
             let c = room.sphere_centre();
             let sphere = Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
