@@ -515,54 +515,7 @@ impl Volume {
             let dense: [Dense; LANES] = std::array::from_fn(|k| q.dense[group + k.min(g - 1)]);
             let mut depth = [0.0_f32; LANES];
             if self.light_march {
-                let exit: [f32; LANES] = std::array::from_fn(|k| {
-                    ray_box(
-                        &Ray {
-                            origin: dense[k].p,
-                            dir: l,
-                        },
-                        self.min,
-                        self.max,
-                    )
-                    .map_or(0.0, |t| t.y)
-                });
-                let mut t = [0.0_f32; LANES];
-                let mut dl = [0.0_f32; LANES];
-                let mut at: [Vec3; LANES] = std::array::from_fn(|k| dense[k].p);
-                for j in 0..self.light_steps as usize {
-                    let mut marching = 0u32;
-                    for k in 0..g {
-                        if t[k] < exit[k] {
-                            marching |= 1 << k;
-                            dl[k] = self.light_step.min(exit[k] - t[k]);
-                            at[k] = dense[k].p + l * (t[k] + 0.5 * dl[k]);
-                        }
-                    }
-                    if marching == 0 {
-                        break;
-                    }
-                    // Lanes that are done take a marching lane's point (their value is not
-                    // used; the eight points stay together and share noise cells).
-                    let f = marching.trailing_zeros() as usize;
-                    let pts: [Vec3; LANES] = std::array::from_fn(|k| {
-                        if marching & (1 << k) != 0 {
-                            at[k]
-                        } else {
-                            at[f]
-                        }
-                    });
-                    let p = Vec3x8::from_lanes(&pts);
-                    let raw = match q.corners.get_mut(j) {
-                        Some(cache) => self.raw_octaves_x8_with(p, LIGHT_OCTAVES, Some(cache)),
-                        None => self.raw_octaves_x8(p, LIGHT_OCTAVES),
-                    }
-                    .to_array();
-                    for k in (0..g).filter(|k| marching & (1 << k) != 0) {
-                        depth[k] += self.density_of(raw[k]) * dl[k];
-                        c.volume_light_steps += 1;
-                        t[k] += dl[k];
-                    }
-                }
+                depth = self.light_depths_x8(&dense, g, l, &mut q.corners, c);
             }
             for (d, depth) in dense.iter().zip(depth).take(g) {
                 let ts = if self.light_march {
@@ -575,5 +528,67 @@ impl Volume {
                 out[d.lane].radiance += d.w * self.albedo * light;
             }
         }
+    }
+
+    /// The optical depths of the light marches of the first `g` of `dense` toward `l`:
+    /// `sun_transmittance`'s loop with the eight marches in SIMD lanes (each lane's step,
+    /// midpoint and sum are the plain one's operations in the plain order, so every depth is
+    /// the plain one bit for bit), step `j`'s noise corners kept in `corners[j]`.
+    fn light_depths_x8(
+        &self,
+        dense: &[Dense; LANES],
+        g: usize,
+        l: Vec3,
+        corners: &mut [CornerCache; LIGHT_CACHED],
+        c: &mut Counters,
+    ) -> [f32; LANES] {
+        let exit = F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
+            let ray = Ray {
+                origin: dense[k].p,
+                dir: l,
+            };
+            ray_box(&ray, self.min, self.max).map_or(0.0, |t| t.y)
+        }));
+        let origin = Vec3x8::from_lanes(&std::array::from_fn(|k| dense[k].p));
+        let (dir, step, half) = (Vec3x8::splat(l), F8::splat(self.light_step), F8::splat(0.5));
+        let lanes = lane_mask((1u32 << g) - 1);
+        let mut t = F8::ZERO;
+        let mut depth = F8::ZERO;
+        for j in 0..self.light_steps as usize {
+            let marching = t.cmp_lt(exit) & lanes;
+            let bits = marching.move_mask() as u32;
+            if bits == 0 {
+                break;
+            }
+            let dl = step.fast_min(exit - t);
+            let at = origin + dir * (t + half * dl);
+            // Lanes that are done take a marching lane's point (their value is not used; the
+            // eight points stay together and share noise cells).
+            let f = bits.trailing_zeros() as usize;
+            let pick = |v: F8| marching.blend(v, F8::splat(v.as_array_ref()[f]));
+            let p = Vec3x8 {
+                x: pick(at.x),
+                y: pick(at.y),
+                z: pick(at.z),
+            };
+            let raw = match corners.get_mut(j) {
+                Some(cache) => self.raw_octaves_x8_with(p, LIGHT_OCTAVES, Some(cache)),
+                None => self.raw_octaves_x8(p, LIGHT_OCTAVES),
+            };
+            depth = marching.blend(depth + self.density_of_x8(raw) * dl, depth);
+            t = marching.blend(t + dl, t);
+            c.volume_light_steps += u64::from(bits.count_ones());
+        }
+        depth.to_array()
+    }
+
+    /// [`Volume::density_of`] lane-wise, bit for bit.
+    #[inline]
+    fn density_of_x8(&self, raw: F8) -> F8 {
+        let rho = match self.field {
+            DensityField::Slab { .. } => F8::splat(self.density),
+            DensityField::Clouds { .. } => F8::splat(self.density) * raw.fast_min(F8::ONE),
+        };
+        raw.cmp_gt(F8::ZERO).blend(rho, F8::ZERO)
     }
 }
