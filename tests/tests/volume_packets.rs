@@ -122,6 +122,26 @@ fn volumes() -> Vec<Volume> {
         max_steps: 500,
         ..base
     });
+    // Clouds packed to `raw >= 1` (the light march's octaves left cannot change a density
+    // that is already full) and sparse ones (most samples settle as plain empty steps before
+    // their last octave): `integrate_x8` stops the noise early there, and must still agree.
+    for (coverage, falloff, octaves) in [(1.1, 0.3, 3), (-0.35, 1.3, 3), (0.0, 0.8, 5)] {
+        if let DensityField::Clouds {
+            frequency, offset, ..
+        } = base.field
+        {
+            v.push(Volume {
+                field: DensityField::Clouds {
+                    frequency,
+                    octaves,
+                    coverage,
+                    falloff,
+                    offset,
+                },
+                ..base
+            });
+        }
+    }
     v.push(Volume {
         field: DensityField::Slab {
             bottom: 2.8,

@@ -21,7 +21,7 @@
 //! Under [`crate::accel::textbook`] the volume shader does not come here.
 
 use glam::Vec3;
-use wide::{u32x8, CmpGt, CmpLt};
+use wide::{u32x8, CmpGe, CmpGt, CmpLe, CmpLt};
 
 use crate::counters::Counters;
 use crate::packet::{Vec3x8, F8, LANES};
@@ -240,16 +240,42 @@ fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<CellCorners>) -> F8 {
 #[inline]
 #[must_use]
 pub fn fbm3_x8(p: Vec3x8, octaves: u32) -> F8 {
-    fbm3_x8_with(p, octaves, None)
+    match fbm3_x8_with(p, octaves, None, |_, _| None) {
+        Ok(v) | Err(v) => v,
+    }
 }
 
+/// Room left for the float rounding of a partial sum when it bounds the full one: far above
+/// the few units in the last place a handful of additions of values below 2 can lose.
+const BOUND_SLACK: f32 = 1e-4;
+
+/// `fbm3_x8` with the corners kept in `cache`, and stopped early where `settle` says so:
+/// before each octave past the first, `settle(partial, rest)` gets the sum so far divided by
+/// the full norm and how far (normalised) the octaves still missing can move it (each value
+/// noise lies in `[-1, 1]`); `Err(v)` is its stand-in `v` where it returned one, `Ok` the
+/// fbm itself.
 #[inline(always)]
-fn fbm3_x8_with(p: Vec3x8, octaves: u32, mut cache: Option<&mut CornerCache>) -> F8 {
+fn fbm3_x8_with(
+    p: Vec3x8,
+    octaves: u32,
+    mut cache: Option<&mut CornerCache>,
+    mut settle: impl FnMut(F8, f32) -> Option<F8>,
+) -> Result<F8, F8> {
+    let octaves = octaves.max(1);
+    // Σ ½ⁱ over the octaves, 2 − 2¹⁻ⁿ: exact in binary, as the loop's own running sum.
+    let total = 2.0 - f32::from_bits((128 - octaves.min(64)) << 23);
+    let inv = 1.0 / total;
+    let inv_total = F8::splat(inv);
     let mut q = p;
     let mut a = 1.0_f32;
     let mut sum = F8::ZERO;
     let mut norm = 0.0_f32;
-    for o in 0..octaves.max(1) {
+    for o in 0..octaves {
+        if o > 0 {
+            if let Some(v) = settle(sum * inv_total, (total - norm) * inv) {
+                return Err(v);
+            }
+        }
         let n = match cache.as_deref_mut() {
             Some(c) if (o as usize) < c.octaves.len() => {
                 value_noise3_cached_x8(q, &mut c.octaves[o as usize])
@@ -261,7 +287,7 @@ fn fbm3_x8_with(p: Vec3x8, octaves: u32, mut cache: Option<&mut CornerCache>) ->
         a *= 0.5;
         q = q * F8::splat(2.0) + OCTAVE_SHIFT;
     }
-    sum / F8::splat(norm)
+    Ok(sum / F8::splat(norm))
 }
 
 /// The lanes whose bit is set in `bits`, as a mask.
@@ -303,7 +329,7 @@ impl Volume {
     #[inline]
     #[must_use]
     pub fn raw_octaves_x8(&self, p: Vec3x8, max_octaves: u32) -> F8 {
-        self.raw_octaves_x8_with(p, max_octaves, None)
+        self.raw_octaves_x8_with(p, max_octaves, None, |_, _, _| None)
     }
 
     /// [`Volume::raw_octaves_x8`] with the noise's corners kept in `cache` between calls
@@ -311,15 +337,21 @@ impl Volume {
     #[inline]
     #[must_use]
     pub fn raw_cached_x8(&self, p: Vec3x8, cache: &mut CornerCache) -> F8 {
-        self.raw_octaves_x8_with(p, u32::MAX, Some(cache))
+        self.raw_octaves_x8_with(p, u32::MAX, Some(cache), |_, _, _| None)
     }
 
+    /// The clouds' field of eight points with the noise's octaves summed only as far as
+    /// needed: before each octave past the first, `settle(lo, hi)` gets bounds of every
+    /// lane's `raw` (`lo <= raw <= hi`, from the octaves so far and the most the others can
+    /// add); where it returns a stand-in, the rest is not evaluated and the stand-in is the
+    /// result. With a `settle` that returns `None` it is `raw_octaves_x8`, bit for bit.
     #[inline(always)]
     fn raw_octaves_x8_with(
         &self,
         p: Vec3x8,
         max_octaves: u32,
         cache: Option<&mut CornerCache>,
+        mut settle: impl FnMut(F8, F8, f32) -> Option<F8>,
     ) -> F8 {
         match self.field {
             DensityField::Slab { .. } => {
@@ -340,8 +372,16 @@ impl Volume {
                     .fast_min(F8::ONE);
                 let shape = F8::splat(4.0) * h * (F8::ONE - h);
                 let q = p * F8::splat(frequency) + offset;
-                fbm3_x8_with(q, octaves.min(max_octaves), cache) + F8::splat(coverage)
-                    - F8::splat(falloff) * (F8::ONE - shape)
+                let height = F8::splat(falloff) * (F8::ONE - shape);
+                let base = F8::splat(coverage) - height;
+                let bounds = |partial: F8, rest: f32| {
+                    let reach = F8::splat(rest + BOUND_SLACK);
+                    settle(partial + base - reach, partial + base + reach, rest)
+                };
+                match fbm3_x8_with(q, octaves.min(max_octaves), cache, bounds) {
+                    Ok(fbm) => fbm + F8::splat(coverage) - height,
+                    Err(stand_in) => stand_in,
+                }
             }
         }
     }
@@ -400,10 +440,25 @@ impl Volume {
         let mut steps = F8::ZERO;
         let mut livem = lane_mask(live);
         let mut corners = CornerCache::default();
+        // The widest interval of `raw` that can still settle a sample as a plain empty step.
+        let reach = 0.5 * self.step / inv_l;
         while live != 0 {
             let dt = step.fast_min(endv - tv);
             let pm = o + d * (tv + half * dt);
-            let raw = self.raw_cached_x8(pm, &mut corners);
+            // A packet whose live lanes are all empty and take the plain step there (`dt`,
+            // not a jump: `raw` above −dt·L/2) needs no more octaves; −0 acts the same.
+            let raw = self.raw_octaves_x8_with(pm, u32::MAX, Some(&mut corners), |lo, hi, rest| {
+                if 2.0 * rest >= reach {
+                    return None; // the octaves left could still decide between dense and a jump
+                }
+                let empty = hi.cmp_lt(F8::ZERO);
+                let plain = if self.adaptive {
+                    empty & (half * dt - lo * inv).cmp_le(dt)
+                } else {
+                    empty
+                };
+                (plain | !livem).all().then_some(F8::splat(-0.0))
+            });
             steps += livem & F8::ONE;
             let dense = raw.cmp_gt(F8::ZERO) & livem;
             let mut bits = dense.move_mask() as u32;
@@ -571,10 +626,15 @@ impl Volume {
                 y: pick(at.y),
                 z: pick(at.z),
             };
-            let raw = match corners.get_mut(j) {
-                Some(cache) => self.raw_octaves_x8_with(p, LIGHT_OCTAVES, Some(cache)),
-                None => self.raw_octaves_x8(p, LIGHT_OCTAVES),
-            };
+            // Where every marching lane is surely empty (density 0) or surely at `raw >= 1`
+            // (density `density`), the octaves left cannot change the sum: 0 and 1 act the same.
+            let raw =
+                self.raw_octaves_x8_with(p, LIGHT_OCTAVES, corners.get_mut(j), |lo, hi, _| {
+                    let (empty, full) = (hi.cmp_le(F8::ZERO), lo.cmp_ge(F8::ONE));
+                    (empty | full | !marching)
+                        .all()
+                        .then(|| full.blend(F8::ONE, F8::ZERO))
+                });
             depth = marching.blend(depth + self.density_of_x8(raw) * dl, depth);
             t = marching.blend(t + dl, t);
             c.volume_light_steps += u64::from(bits.count_ones());
