@@ -78,13 +78,24 @@ impl DepthOfField {
     }
 }
 
-/// Point `i` of an `n`-point Vogel spiral on the unit disk, rotated by `rotation` radians.
+/// Point `i` of an `n`-point Vogel spiral on the unit disk, rotated by `rotation` radians:
+/// the unrotated point ([`vogel_spiral`]) turned by the rotation's cosine and sine, so a
+/// pixel's rays share one `sin_cos` of its rotation and the rays `i` of many pixels one of
+/// the spiral's angle.
 #[inline]
 #[must_use]
 pub fn vogel_disk(i: u32, n: u32, rotation: f32) -> Vec2 {
+    Vec2::from_angle(rotation).rotate(vogel_spiral(i, n))
+}
+
+/// Point `i` of an `n`-point Vogel spiral on the unit disk, unrotated:
+/// `r = sqrt((i + ½) / n)` at the angle `i · GOLDEN_ANGLE`.
+#[inline]
+#[must_use]
+pub fn vogel_spiral(i: u32, n: u32) -> Vec2 {
     let n = n.max(1) as f32;
     let r = ((i as f32 + 0.5) / n).sqrt();
-    let (s, c) = (i as f32 * GOLDEN_ANGLE + rotation).sin_cos();
+    let (s, c) = (i as f32 * GOLDEN_ANGLE).sin_cos();
     Vec2::new(r * c, r * s)
 }
 
@@ -126,14 +137,14 @@ pub fn thin_lens_ray(
 }
 
 /// What the lens rays of one pixel share ([`lens_ray`] split in two): the pinhole ray, its
-/// point on the focus plane, and the pixel's rotation of the spiral. [`LensPixel::ray`] is
-/// `lens_ray` bit for bit (the same operations on the same values), the per-pixel part done
-/// once instead of once per ray.
+/// point on the focus plane, and the pixel's rotation of the spiral (as its cosine and sine).
+/// [`LensPixel::ray`] is `lens_ray` bit for bit (the same operations on the same values), the
+/// per-pixel part done once instead of once per ray.
 #[derive(Clone, Copy, Debug)]
 pub struct LensPixel {
     pinhole: Ray,
     focus: Vec3,
-    rotation: f32,
+    rotation: Vec2,
 }
 
 impl LensPixel {
@@ -154,16 +165,17 @@ impl LensPixel {
             pinhole,
             focus: pinhole.origin
                 + pinhole.dir * (dof.focus_distance / pinhole.dir.dot(camera.forward)),
-            rotation: pixel_rotation(x, y),
+            rotation: Vec2::from_angle(pixel_rotation(x, y)),
         }
     }
 
     /// `lens_ray(camera, dof, x, y, width, height, i)` for a lens with more than one ray per
-    /// pixel.
+    /// pixel, given `spiral = vogel_spiral(i, dof.rays_per_pixel())` (the same for every
+    /// pixel).
     #[inline]
     #[must_use]
-    pub fn ray(&self, camera: &Camera, dof: &DepthOfField, i: u32) -> Ray {
-        let lens = vogel_disk(i, dof.rays_per_pixel(), self.rotation);
+    pub fn ray(&self, camera: &Camera, dof: &DepthOfField, spiral: Vec2) -> Ray {
+        let lens = self.rotation.rotate(spiral);
         let offset = dof.aperture * (lens.x * camera.right + lens.y * camera.up);
         if offset == Vec3::ZERO {
             return self.pinhole;
@@ -266,8 +278,12 @@ pub fn span_radiance<S: crate::Sdf>(
         )
     });
     for i in 0..rays_per_pixel {
+        // Ray `i`'s point of the unrotated spiral, once for the eight pixels.
+        let spiral = lens
+            .as_ref()
+            .map_or(Vec2::ZERO, |_| vogel_spiral(i, rays_per_pixel));
         let rays: [Ray; LANES] = std::array::from_fn(|k| match &lens {
-            Some((d, pixels)) => pixels[k].ray(camera, d, i),
+            Some((d, pixels)) => pixels[k].ray(camera, d, spiral),
             None => camera.ray_for_pixel(x(k), y, width, height),
         });
         let (linear, s) = shader.radiance_of_rays_x8(&rays, len, c);
@@ -368,6 +384,19 @@ mod tests {
             for b in &pts[i + 1..] {
                 assert!((*a - *b).length() > 0.4 * spacing);
             }
+        }
+    }
+
+    #[test]
+    fn the_rotated_spiral_is_the_spiral_at_the_summed_angle() {
+        for (i, n, rotation) in [(0, 6, 0.0), (3, 6, 1.3), (5, 6, 6.1), (100, 256, 3.0)] {
+            let p = vogel_disk(i, n, rotation);
+            let r = ((i as f32 + 0.5) / n as f32).sqrt();
+            let (s, c) = (i as f32 * GOLDEN_ANGLE + rotation).sin_cos();
+            assert!(
+                (p - Vec2::new(r * c, r * s)).length() < 1e-5,
+                "{i} {n} {rotation}"
+            );
         }
     }
 
