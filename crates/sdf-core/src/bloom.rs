@@ -18,6 +18,8 @@
 //! `2 ⌈3σ⌉ + 1` taps; rows that are all zero are skipped. [`BloomBuffers`] keeps its scratch
 //! images across frames, so a frame allocates nothing once the size is known.
 
+use std::ops::Range;
+
 use glam::Vec3;
 
 /// Rec. 709 luminance weights.
@@ -98,7 +100,10 @@ pub struct BloomBuffers {
     tmp: Vec<Vec3>,
     kernel: Vec<f32>,
     kernel_sigma: f32,
-    bright_rows: Vec<bool>,
+    /// Per row, the columns `start..end` outside which `bright` is zero (empty: none).
+    bright_spans: Vec<Range<usize>>,
+    /// Per row, the columns outside which `tmp` (the row pass) is zero.
+    tmp_spans: Vec<Range<usize>>,
 }
 
 impl BloomBuffers {
@@ -124,18 +129,19 @@ impl BloomBuffers {
         assert_eq!(hdr.len(), w * h, "image size");
         self.bright.resize(w * h, Vec3::ZERO);
         self.tmp.resize(w * h, Vec3::ZERO);
-        self.bright_rows.resize(h, false);
+        self.bright_spans.resize(h, 0..0);
+        self.tmp_spans.resize(h, 0..0);
         let mut count = 0u64;
         for (y, (src, dst)) in hdr.chunks(w).zip(self.bright.chunks_mut(w)).enumerate() {
-            let mut any = false;
-            for (c, b) in src.iter().zip(dst.iter_mut()) {
+            let mut span = w..0;
+            for (x, (c, b)) in src.iter().zip(dst.iter_mut()).enumerate() {
                 *b = bright_part(*c, bloom.threshold);
                 if *b != Vec3::ZERO {
-                    any = true;
+                    span = span.start.min(x)..x + 1;
                     count += 1;
                 }
             }
-            self.bright_rows[y] = any;
+            self.bright_spans[y] = if span.is_empty() { 0..0 } else { span };
         }
         if count == 0 || bloom.intensity == 0.0 {
             return count;
@@ -145,43 +151,48 @@ impl BloomBuffers {
             gaussian_kernel(sigma, &mut self.kernel);
             self.kernel_sigma = sigma;
         }
-        let half = (self.kernel.len() / 2) as isize;
-        // Rows: bright → tmp.
+        let half = self.kernel.len() / 2;
+        // Rows: bright → tmp. A column farther than `half` from the row's bright span sums
+        // only zeros (its sum is +0, as the fill); inside it, every tap in order as before.
         for y in 0..h {
             let dst = &mut self.tmp[y * w..(y + 1) * w];
-            if !self.bright_rows[y] {
-                dst.fill(Vec3::ZERO);
-                continue;
-            }
+            let bright = &self.bright_spans[y];
+            let span = if bright.is_empty() {
+                0..0
+            } else {
+                bright.start.saturating_sub(half)..(bright.end + half).min(w)
+            };
+            dst[..span.start].fill(Vec3::ZERO);
+            dst[span.end..].fill(Vec3::ZERO);
             let src = &self.bright[y * w..(y + 1) * w];
-            for (x, d) in dst.iter_mut().enumerate() {
+            for (x, d) in dst.iter_mut().enumerate().take(span.end).skip(span.start) {
                 let mut sum = Vec3::ZERO;
                 for (k, &wk) in self.kernel.iter().enumerate() {
-                    let sx = (x as isize + k as isize - half).clamp(0, w as isize - 1) as usize;
-                    sum += wk * src[sx];
+                    let sx = (x as isize + k as isize - half as isize).clamp(0, w as isize - 1);
+                    sum += wk * src[sx as usize];
                 }
                 *d = sum;
             }
+            self.tmp_spans[y] = span;
         }
-        // Columns: tmp → composite into hdr, row by row (cache friendly), skipping empty rows.
+        // Columns: tmp → composite into hdr, row by row (cache friendly), each source row
+        // only where it is not zero (adding its zeros changes no pixel: at most the sign of
+        // a zero).
         let k = bloom.intensity;
         for y in 0..h {
             let out = &mut hdr[y * w..(y + 1) * w];
-            let bright = &self.bright[y * w..(y + 1) * w];
             for (j, &wk) in self.kernel.iter().enumerate() {
-                let sy = (y as isize + j as isize - half).clamp(0, h as isize - 1) as usize;
-                if !self.bright_rows[sy] {
-                    continue;
-                }
-                let src = &self.tmp[sy * w..(sy + 1) * w];
-                for (o, s) in out.iter_mut().zip(src) {
+                let sy = (y as isize + j as isize - half as isize).clamp(0, h as isize - 1);
+                let (sy, span) = (sy as usize, self.tmp_spans[sy as usize].clone());
+                let src = &self.tmp[sy * w + span.start..sy * w + span.end];
+                for (o, s) in out[span].iter_mut().zip(src) {
                     *o += (k * wk) * *s;
                 }
             }
-            if self.bright_rows[y] {
-                for (o, b) in out.iter_mut().zip(bright) {
-                    *o -= k * *b;
-                }
+            let span = self.bright_spans[y].clone();
+            let bright = &self.bright[y * w + span.start..y * w + span.end];
+            for (o, b) in out[span].iter_mut().zip(bright) {
+                *o -= k * *b;
             }
         }
         count
@@ -231,6 +242,77 @@ mod tests {
         let n = BloomBuffers::new().apply(&mut img, w as u32, h as u32, &B);
         assert_eq!(n, 0);
         assert_eq!(img, orig);
+    }
+
+    /// The bloom as its definition reads: both passes, every tap, over the whole image.
+    fn plain_bloom(hdr: &[Vec3], w: usize, h: usize, bloom: &Bloom) -> Vec<Vec3> {
+        let bright: Vec<Vec3> = hdr
+            .iter()
+            .map(|c| bright_part(*c, bloom.threshold))
+            .collect();
+        let mut kernel = Vec::new();
+        gaussian_kernel(bloom.sigma_px(h as u32), &mut kernel);
+        let half = (kernel.len() / 2) as isize;
+        let at = |v: usize, k: usize, n: usize| {
+            (v as isize + k as isize - half).clamp(0, n as isize - 1) as usize
+        };
+        let rows: Vec<Vec3> = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let mut sum = Vec3::ZERO;
+                for (k, &wk) in kernel.iter().enumerate() {
+                    sum += wk * bright[y * w + at(x, k, w)];
+                }
+                sum
+            })
+            .collect();
+        (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                let mut o = hdr[i];
+                for (j, &wj) in kernel.iter().enumerate() {
+                    o += (bloom.intensity * wj) * rows[at(y, j, h) * w + x];
+                }
+                o - bloom.intensity * bright[i]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn skipping_the_zero_rows_and_columns_is_the_plain_bloom_bit_for_bit() {
+        let mut buf = BloomBuffers::new();
+        // Bright pixels at every edge and corner, two far apart in one row, none in most
+        // rows; then a smaller image through the same buffers.
+        for (w, h, spots) in [
+            (
+                90,
+                70,
+                &[
+                    (0, 0),
+                    (89, 69),
+                    (0, 35),
+                    (89, 10),
+                    (45, 0),
+                    (3, 40),
+                    (80, 40),
+                    (44, 69),
+                ][..],
+            ),
+            (40, 30, &[(20, 15), (21, 15), (39, 29)][..]),
+        ] {
+            let orig = image(w, h, |x, y| {
+                if spots.contains(&(x, y)) {
+                    Vec3::new(12.0, 5.0 + x as f32 * 0.1, 2.0)
+                } else {
+                    Vec3::splat(0.1 + 0.5 * ((x * 7 + y * 3) % 11) as f32 / 11.0)
+                }
+            });
+            let mut img = orig.clone();
+            let n = buf.apply(&mut img, w as u32, h as u32, &B);
+            assert_eq!(n, spots.len() as u64);
+            assert_eq!(img, plain_bloom(&orig, w, h, &B), "{w}x{h}");
+            assert_ne!(img, orig);
+        }
     }
 
     #[test]
