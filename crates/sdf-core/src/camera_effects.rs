@@ -18,7 +18,11 @@
 //! deterministic. Each pixel rotates the spiral by a hashed angle of its coordinates, so the
 //! few samples do not print N ghost copies of the scene but a fine, fixed grain.
 
+mod lens_x8;
+
 use glam::{Vec2, Vec3};
+
+pub use lens_x8::LensSpan;
 
 use crate::camera::Camera;
 use crate::packet::LANES;
@@ -270,22 +274,15 @@ pub fn span_radiance<S: crate::Sdf>(
     let mut total = [0u32; LANES];
     let x = |k: usize| x0 + k.min(len.max(1) - 1) as u32;
     let lens = dof.filter(|_| rays_per_pixel > 1).map(|d| {
-        (
-            d,
-            std::array::from_fn::<_, LANES, _>(|k| {
-                LensPixel::new(camera, d, x(k), y, width, height)
-            }),
-        )
+        let pixels = std::array::from_fn(|k| LensPixel::new(camera, d, x(k), y, width, height));
+        (d, LensSpan::new(&pixels))
     });
     for i in 0..rays_per_pixel {
-        // Ray `i`'s point of the unrotated spiral, once for the eight pixels.
-        let spiral = lens
-            .as_ref()
-            .map_or(Vec2::ZERO, |_| vogel_spiral(i, rays_per_pixel));
-        let rays: [Ray; LANES] = std::array::from_fn(|k| match &lens {
-            Some((d, pixels)) => pixels[k].ray(camera, d, spiral),
-            None => camera.ray_for_pixel(x(k), y, width, height),
-        });
+        // Ray `i` of the eight pixels, in SIMD lanes from the spiral's point (once for all).
+        let rays: [Ray; LANES] = match &lens {
+            Some((d, span)) => span.rays(camera, d, vogel_spiral(i, rays_per_pixel)),
+            None => std::array::from_fn(|k| camera.ray_for_pixel(x(k), y, width, height)),
+        };
         let (linear, s) = shader.radiance_of_rays_x8(&rays, len, c);
         for k in 0..len {
             if rays_per_pixel == 1 {

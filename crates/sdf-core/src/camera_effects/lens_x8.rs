@@ -1,0 +1,134 @@
+//! Lens ray `i` of eight pixels in SIMD lanes: [`LensPixel::ray`] lane-wise, with the same
+//! operations in the same order (`Vec2::rotate`, the offset on the lens, `normalize_or`), so
+//! every lane is the pixel's ray bit for bit.
+
+use glam::Vec2;
+use wide::{CmpEq, CmpGt, CmpLt};
+
+use super::{DepthOfField, LensPixel};
+use crate::camera::Camera;
+use crate::packet::{Vec3x8, F8, LANES};
+use crate::ray::Ray;
+
+/// What the lens rays of eight pixels share, one lane per pixel ([`LensPixel`] in SoA form).
+#[derive(Clone, Copy, Debug)]
+pub struct LensSpan {
+    pinhole_origin: Vec3x8,
+    pinhole_dir: Vec3x8,
+    focus: Vec3x8,
+    cos: F8,
+    sin: F8,
+}
+
+impl LensSpan {
+    /// The eight pixels' shared parts.
+    #[inline]
+    #[must_use]
+    pub fn new(pixels: &[LensPixel; LANES]) -> LensSpan {
+        LensSpan {
+            pinhole_origin: Vec3x8::from_lanes(&std::array::from_fn(|k| pixels[k].pinhole.origin)),
+            pinhole_dir: Vec3x8::from_lanes(&std::array::from_fn(|k| pixels[k].pinhole.dir)),
+            focus: Vec3x8::from_lanes(&std::array::from_fn(|k| pixels[k].focus)),
+            cos: F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
+                pixels[k].rotation.x
+            })),
+            sin: F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
+                pixels[k].rotation.y
+            })),
+        }
+    }
+
+    /// `pixels[k].ray(camera, dof, spiral)` for each of the eight pixels.
+    #[inline]
+    #[must_use]
+    pub fn rays(&self, camera: &Camera, dof: &DepthOfField, spiral: Vec2) -> [Ray; LANES] {
+        let (sx, sy) = (F8::splat(spiral.x), F8::splat(spiral.y));
+        // `rotation.rotate(spiral)`.
+        let lx = self.cos * sx - self.sin * sy;
+        let ly = self.sin * sx + self.cos * sy;
+        // `aperture * (lens.x * right + lens.y * up)`.
+        let a = F8::splat(dof.aperture);
+        let axis = |r: f32, u: f32| a * (lx * F8::splat(r) + ly * F8::splat(u));
+        let (right, up) = (camera.right, camera.up);
+        let offset = Vec3x8 {
+            x: axis(right.x, up.x),
+            y: axis(right.y, up.y),
+            z: axis(right.z, up.z),
+        };
+        let centre =
+            offset.x.cmp_eq(F8::ZERO) & offset.y.cmp_eq(F8::ZERO) & offset.z.cmp_eq(F8::ZERO);
+        let origin = offset + camera.eye;
+        // `(focus − origin).normalize_or(pinhole.dir)`.
+        let v = self.focus - origin;
+        let rcp = F8::ONE / v.length();
+        let ok = rcp.cmp_lt(F8::splat(f32::INFINITY)) & rcp.cmp_gt(F8::ZERO);
+        // A lens point at the centre is the pinhole ray itself.
+        let ray = |o: F8, d: F8, pin_o: F8, pin_d: F8| {
+            (
+                centre.blend(pin_o, o),
+                centre.blend(pin_d, ok.blend(d * rcp, pin_d)),
+            )
+        };
+        let (ox, dx) = ray(origin.x, v.x, self.pinhole_origin.x, self.pinhole_dir.x);
+        let (oy, dy) = ray(origin.y, v.y, self.pinhole_origin.y, self.pinhole_dir.y);
+        let (oz, dz) = ray(origin.z, v.z, self.pinhole_origin.z, self.pinhole_dir.z);
+        let o = Vec3x8 {
+            x: ox,
+            y: oy,
+            z: oz,
+        }
+        .to_lanes();
+        let d = Vec3x8 {
+            x: dx,
+            y: dy,
+            z: dz,
+        }
+        .to_lanes();
+        std::array::from_fn(|k| Ray {
+            origin: o[k],
+            dir: d[k],
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+    use crate::camera_effects::vogel_spiral;
+
+    #[test]
+    fn eight_lens_rays_in_lanes_equal_each_pixels_ray_bit_for_bit() {
+        let cam = Camera::look_at(
+            Vec3::new(0.3, 1.5, -6.0),
+            Vec3::new(0.0, 0.5, 0.0),
+            Vec3::Y,
+            1.8,
+        )
+        .unwrap();
+        for (aperture, samples) in [(0.12, 6), (0.5, 17), (1e-30, 3), (0.0, 4)] {
+            let dof = DepthOfField {
+                aperture,
+                focus_distance: 4.5,
+                samples,
+            };
+            for (x0, y) in [(0, 0), (312, 179), (96, 40)] {
+                let pixels: [LensPixel; LANES] =
+                    std::array::from_fn(|k| LensPixel::new(&cam, &dof, x0 + k as u32, y, 320, 180));
+                let span = LensSpan::new(&pixels);
+                for i in 0..samples {
+                    let spiral = vogel_spiral(i, samples);
+                    let rays = span.rays(&cam, &dof, spiral);
+                    for (k, (r, p)) in rays.iter().zip(&pixels).enumerate() {
+                        let want = p.ray(&cam, &dof, spiral);
+                        let bits = |r: &Ray| {
+                            [r.origin.to_array(), r.dir.to_array()].map(|v| v.map(f32::to_bits))
+                        };
+                        assert_eq!(bits(r), bits(&want), "{aperture} {x0}+{k},{y} ray {i}");
+                    }
+                }
+            }
+        }
+    }
+}
