@@ -10,7 +10,7 @@ use sdf_core::operators::{BoolOp, SmoothKind};
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
 use sdf_core::scene::{ShadingModel, Shadows};
-use sdf_core::scenes::{BasicObjects, BooleansScene, PbrPlayground};
+use sdf_core::scenes::{BasicObjects, BooleansScene, MaterialsScene, PbrPlayground};
 use sdf_core::shading::PixelShader;
 use sdf_core::Sdf;
 use sdf_tests::golden::{compare, frame_image, Tolerance};
@@ -78,6 +78,10 @@ fn scene_packets_equal_the_plain_loop_bit_for_bit() {
     }
     let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Round), 0.3);
     assert_packets_equal_plain(&BooleansScene::scene(smooth), "booleans, round union");
+    for (bump, angle) in [(true, 0.7), (false, 2.5)] {
+        let scene = MaterialsScene::scene(MaterialsScene::KINDS, bump, angle);
+        assert_packets_equal_plain(&scene, &format!("materials bump={bump} light {angle}"));
+    }
 }
 
 #[test]

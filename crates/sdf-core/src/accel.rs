@@ -15,7 +15,7 @@
 //! stops short of a surface.
 
 use glam::Vec3;
-use wide::{CmpEq, CmpGe, CmpLe, CmpLt};
+use wide::{CmpEq, CmpGe, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{march, march_along, MarchResult, MarchSettings, Outcome};
 use crate::packet::{march_x8_between, sd_plane_x8, Vec3x8, F8, LANES};
@@ -189,6 +189,20 @@ pub fn parts_distance_x8(parts: &[Aabb], p: Vec3x8) -> F8 {
         d = d.fast_min(q.max_scalar(0.0).length());
     }
     d
+}
+
+/// The lanes where the floor `y = floor` is nearer than every box of `parts` everywhere
+/// within `radius` of `p` (with a margin for rounding): the floor's distance is at most
+/// `p.y - floor + radius` there and every surface inside the boxes at least the boxes'
+/// distance minus `radius`, so a scene `min(floor, objects)` whose objects lie in the boxes
+/// (and are bounds, not under-estimates, of their distance) is the floor's bit for bit. The
+/// [`Sdf::floor_alone_x8`] of such scenes.
+#[inline]
+#[must_use]
+pub fn floor_nearer_than_parts_x8(parts: &[Aabb], floor: f32, p: Vec3x8, radius: f32) -> u32 {
+    let floor = sd_plane_x8(p, floor) + F8::splat(radius + 1e-3);
+    let objects = parts_distance_x8(parts, p) - F8::splat(radius);
+    objects.cmp_gt(floor).move_mask() as u32
 }
 
 /// The layout's floor alone, `y = floor`, as a scene: the normals of floor points that
@@ -466,6 +480,42 @@ pub fn layout_violation<S: Sdf + ?Sized>(
         }
     }
     None
+}
+
+/// Look for a point that breaks [`Sdf::floor_alone_x8`]: sample `n` packets of points of
+/// `region` and, for every lane the scene claims at `radius`, points within `radius` of it
+/// where the scene's distance is not the floor's `p.y - floor` bit for bit or its material
+/// not the claimed one. Returns the first such point (or `None`) and how many lanes were
+/// claimed, so a test can also check that the claim is used. For tests.
+#[must_use]
+pub fn floor_alone_violation<S: Sdf + ?Sized>(
+    sdf: &S,
+    floor: f32,
+    region: Aabb,
+    n: u32,
+    radius: f32,
+) -> (Option<Vec3>, u32) {
+    let mut point = sample_points(region, 0x2545_f491);
+    let mut claimed = 0;
+    for _ in 0..n {
+        let p: [Vec3; LANES] = std::array::from_fn(|_| point());
+        let (alone, id) = sdf.floor_alone_x8(Vec3x8::from_lanes(&p), radius);
+        for (i, &p) in p.iter().enumerate() {
+            if alone & (1 << i) == 0 {
+                continue;
+            }
+            claimed += 1;
+            for k in 0..8 {
+                let a = k as f32 * 0.8;
+                let o = Vec3::new(a.cos(), (a * 1.7).sin(), a.sin()).normalize() * radius * 0.99;
+                let s = sdf.sample(p + o);
+                if s.distance.to_bits() != sd_plane(p + o, floor).to_bits() || s.material != id {
+                    return (Some(p + o), claimed);
+                }
+            }
+        }
+    }
+    (None, claimed)
 }
 
 /// [`layout_violation`] for [`Sdf::layout_parts`]: sample `n` points of `region` above the

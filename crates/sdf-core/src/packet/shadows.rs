@@ -3,6 +3,7 @@
 use glam::Vec3;
 
 use super::march::march_x8_between;
+use super::primitives::sd_plane_x8;
 use super::vec::{Vec3x8, F8, LANES};
 use crate::accel::{march_layout_until_x8, Layout};
 use crate::march::{MarchSettings, Outcome};
@@ -123,6 +124,7 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     let mut ps = F8::ZERO;
     let mut has_prev = F8::ZERO;
     let improved = method == Penumbra::Improved;
+    let floor = sdf.layout().and_then(|l| l.floor);
     let (zero, two) = (F8::ZERO, F8::splat(2.0));
     let blocked = F8::splat(RES_BLOCKED);
     let mut outcome = [Outcome::StepLimit; LANES];
@@ -152,7 +154,13 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
                 break;
             }
         }
-        let h = sdf.distance_x8(o + d * t);
+        // Where every live lane's point has the floor nearer than all else, the field is
+        // the floor's bit for bit (`Sdf::floor_alone_x8`): the plane stands in for the scene.
+        let at = o + d * t;
+        let h = match floor {
+            Some(y) if sdf.floor_alone_x8(at, 0.0).0 & live == live => sd_plane_x8(at, y),
+            _ => sdf.distance_x8(at),
+        };
         step += 1;
         let nan = h.cmp_ne(h).move_mask() as u32 & live;
         if nan != 0 {

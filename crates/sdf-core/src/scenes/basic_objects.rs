@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{parts_distance_x8, Aabb, Layout};
+use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -12,7 +12,7 @@ use crate::packet::{sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_sphere_x8,
 use crate::primitives::{sd_box, sd_capped_cylinder, sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
-use wide::{CmpGt, CmpLt};
+use wide::CmpLt;
 
 /// Chapter 2's scene, the slide "Basic Objects": a floor plane, a sphere, a (capped)
 /// cylinder and a box, each with its own material id.
@@ -109,9 +109,8 @@ impl Sdf for BasicObjects {
     /// larger (with a margin for rounding), `min` picks the floor's distance bit for bit.
     #[inline]
     fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
-        let floor = sd_plane_x8(p, 0.0) + F8::splat(radius + 1e-3);
-        let objects = parts_distance_x8(&Self::PARTS, p) - F8::splat(radius);
-        (objects.cmp_gt(floor).move_mask() as u32, Self::FLOOR)
+        let alone = floor_nearer_than_parts_x8(&Self::PARTS, 0.0, p, radius);
+        (alone, Self::FLOOR)
     }
 
     const SIMD: bool = true;

@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -381,6 +381,20 @@ impl Sdf for BooleansScene {
         id.to_array().map(|x| x as MaterialId)
     }
 
+    /// With sharp operators every object's distance is at least its layout box's (the
+    /// objects are cut from shapes inside it), so where the floor is nearer than that box
+    /// the field is the floor's bit for bit; smooth kinds claim no lane.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        match self.layout() {
+            Some(l) if !(self.k() > 0.0) => (
+                floor_nearer_than_parts_x8(&[l.bounds], 0.0, p, radius),
+                Self::FLOOR,
+            ),
+            _ => (0, Self::FLOOR),
+        }
+    }
+
     /// The floor `y = 0` and the box around the frame, the cut cube and sphere and the three
     /// pairs (each pair's spheres grown by half the blend width, which bounds every smooth
     /// union). Subtractions and intersections only remove, so their first shape bounds them.
@@ -418,6 +432,27 @@ mod layout_tests {
                 let scene = BooleansScene::new(op, smooth, 0.3);
                 let mismatch = crate::packet::lane_mismatch(&scene, region, 3000);
                 assert_eq!(mismatch, None, "{op:?} {smooth:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit_for_every_operator() {
+        let everywhere = Aabb::new(Vec3::new(-7.0, -0.5, -5.0), Vec3::new(7.0, 6.0, 7.0));
+        let low = Aabb::new(Vec3::new(-6.0, 0.0, -4.0), Vec3::new(6.0, 0.05, 6.0));
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            for smooth in [None, Some(SmoothKind::Quadratic)] {
+                let scene = BooleansScene::new(op, smooth, 0.3);
+                for (region, radius) in [(everywhere, 0.0), (low, 0.0), (low, 0.02)] {
+                    let (bad, claimed) =
+                        crate::accel::floor_alone_violation(&scene, 0.0, region, 2000, radius);
+                    assert_eq!(bad, None, "{op:?} {smooth:?}");
+                    // Sharp operators claim floor lanes; smooth kinds none.
+                    match smooth {
+                        None => assert!(claimed > 1000 && claimed < 16_000, "{claimed}"),
+                        Some(_) => assert_eq!(claimed, 0),
+                    }
+                }
             }
         }
     }

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -151,6 +151,16 @@ impl Sdf for MaterialsScene {
             .fast_min(sd_sphere_x8(p - c[4], 0.7))
     }
 
+    /// Every object is exact and inside the layout's box: where the floor is nearer than
+    /// the box, the field is the floor's bit for bit.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        let alone = self.layout().map_or(0, |l| {
+            floor_nearer_than_parts_x8(&[l.bounds], 0.0, p, radius)
+        });
+        (alone, Self::FLOOR)
+    }
+
     /// The floor `y = 0` and the box around the five objects.
     #[inline]
     fn layout(&self) -> Option<Layout> {
@@ -171,7 +181,7 @@ impl Sdf for MaterialsScene {
 #[cfg(test)]
 mod packet_tests {
     use super::*;
-    use crate::accel::{layout_violation, Aabb};
+    use crate::accel::{floor_alone_violation, layout_violation, Aabb};
     use crate::packet::lane_mismatch;
 
     #[test]
@@ -184,5 +194,17 @@ mod packet_tests {
             None
         );
         assert_eq!(lane_mismatch(&scene, region, 3000), None);
+    }
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit() {
+        // All over the scene, and on and just above the floor (where shadow rays start).
+        let everywhere = Aabb::new(Vec3::new(-8.0, -0.5, -6.0), Vec3::new(8.0, 6.0, 8.0));
+        let low = Aabb::new(Vec3::new(-5.0, 0.0, -4.0), Vec3::new(5.0, 0.05, 4.0));
+        for (region, radius) in [(everywhere, 0.0), (low, 0.0), (low, 0.02)] {
+            let (bad, claimed) = floor_alone_violation(&MaterialsScene, 0.0, region, 3000, radius);
+            assert_eq!(bad, None);
+            assert!(claimed > 2000 && claimed < 24_000, "{claimed}");
+        }
     }
 }
