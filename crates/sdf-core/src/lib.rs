@@ -44,6 +44,7 @@ pub mod camera_effects;
 pub mod counters;
 pub mod domain;
 pub mod lighting;
+pub mod lighting_x8;
 pub mod march;
 pub mod noise;
 pub mod normals;

@@ -15,6 +15,7 @@ use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
 use crate::accel::{march_layout_into_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
+use crate::lighting_x8::cook_torrance_x8;
 use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
@@ -170,17 +171,24 @@ impl<S: Sdf> SceneShader<'_, S> {
                     lit |= 1 << i;
                 }
             }
-            let plain = (0..LANES)
-                .any(|i| lit & (1 << i) != 0 && scene.material(materials[i]).procedural.is_some());
-            if self.light_terms_have_packet_form() && !plain {
-                self.light_terms_x8(&points, &normals, &views, &materials, &mut terms);
-            } else {
-                for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
+            // Each lit lane's material and shading normal: a procedural lane's pattern is
+            // evaluated here, once (counted where its colour is summed).
+            let mut mats: [Material; LANES] = materials.map(|id| *scene.material(id));
+            for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
+                if mats[i].procedural.is_some() {
                     let mut uncounted = Counters::default();
                     let (m, n) =
                         self.patterned(points[i], normals[i], materials[i], &mut uncounted);
                     lit_normals[i] = n;
-                    terms[i] = self.light_terms(points[i], n, views[i], materials[i], &m);
+                    mats[i] = *m;
+                }
+            }
+            if self.light_terms_have_packet_form() {
+                self.light_terms_with_x8(&points, &lit_normals, &views, &materials, &mats, &mut terms);
+            } else {
+                for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
+                    let (p, n) = (points[i], lit_normals[i]);
+                    terms[i] = self.light_terms(p, n, views[i], materials[i], &mats[i]);
                 }
             }
             if self.plan.shadow_lights() > 0 {
@@ -210,7 +218,11 @@ impl<S: Sdf> SceneShader<'_, S> {
             let r = results[i];
             let id = materials.map(|m| m[i]);
             let procedural = id.is_some_and(|id| scene.material(id).procedural.is_some());
-            linear[i] = if direct_only && lit & (1 << i) != 0 && !procedural {
+            linear[i] = if direct_only && lit & (1 << i) != 0 {
+                // (A procedural lane's pattern was evaluated once above, for its terms.)
+                if procedural {
+                    c.procedural_shades += 1;
+                }
                 c.primary(&r);
                 if r.outcome != Outcome::Hit {
                     c.near_hits += 1;
@@ -282,26 +294,42 @@ impl<S: Sdf> SceneShader<'_, S> {
         }))
     }
 
-    /// Whether [`Self::light_terms_x8`] can stand in for `light_terms` (Lambert and
-    /// Blinn-Phong; Cook-Torrance stays per pixel).
+    /// Whether [`Self::light_terms_x8`] can stand in for `light_terms` (Lambert, Blinn-Phong
+    /// and Cook-Torrance).
     #[inline]
     pub(super) fn light_terms_have_packet_form(&self) -> bool {
         matches!(
             self.scene.effects.shading,
-            ShadingModel::Lambert | ShadingModel::BlinnPhong
+            ShadingModel::Lambert | ShadingModel::BlinnPhong | ShadingModel::Pbr
         )
     }
 
-    /// [`SceneShader::light_terms`] of eight surface points in SIMD lanes: the incident light,
-    /// Lambert and the Blinn-Phong half vector lane-wise, with the same operations in the same
-    /// order (the highlight's `powf` per lane), so each lane's terms equal the scalar ones bit
-    /// for bit. For plain (not procedural) materials.
+    /// [`Self::light_terms_with_x8`] of plain (not procedural) materials, from their ids.
     pub(super) fn light_terms_x8(
         &self,
         points: &[Vec3; LANES],
         normals: &[Vec3; LANES],
         views: &[Vec3; LANES],
         ids: &[u16; LANES],
+        out: &mut [LightTerms; LANES],
+    ) {
+        let mats = ids.map(|id| *self.scene.material(id));
+        self.light_terms_with_x8(points, normals, views, ids, &mats, out);
+    }
+
+    /// [`SceneShader::light_terms`] of eight surface points in SIMD lanes: the incident light,
+    /// Lambert, the Blinn-Phong half vector and Cook-Torrance ([`cook_torrance_x8`])
+    /// lane-wise, with the same operations in the same order (the highlight's `powf` per
+    /// lane), so each lane's terms equal the scalar ones bit for bit. `mats` are the lanes'
+    /// materials as `light_terms` gets them (a procedural lane's with its pattern applied),
+    /// `ids` their ids.
+    pub(super) fn light_terms_with_x8(
+        &self,
+        points: &[Vec3; LANES],
+        normals: &[Vec3; LANES],
+        views: &[Vec3; LANES],
+        ids: &[u16; LANES],
+        mats: &[Material; LANES],
         out: &mut [LightTerms; LANES],
     ) {
         let scene = self.scene;
@@ -311,8 +339,9 @@ impl<S: Sdf> SceneShader<'_, S> {
             Vec3x8::from_lanes(normals),
             Vec3x8::from_lanes(views),
         );
-        let mats: [&Material; LANES] = std::array::from_fn(|i| scene.material(ids[i]));
-        let albedo = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].albedo));
+        let albedos = mats.each_ref().map(|m| m.albedo);
+        let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
+        let albedo = Vec3x8::from_lanes(&albedos);
         let specular = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular));
         let shiny: [bool; LANES] = std::array::from_fn(|i| {
             e.shading == ShadingModel::BlinnPhong
@@ -358,7 +387,9 @@ impl<S: Sdf> SceneShader<'_, S> {
             let n_dot_l = n.dot(dir);
             let lambert = saturate(n_dot_l);
             let diffuse = albedo * lambert;
-            let f = if shiny.iter().any(|&s| s) {
+            let f = if e.shading == ShadingModel::Pbr {
+                cook_torrance_x8(n, v, dir, &albedos, &rough, &metal)
+            } else if shiny.iter().any(|&s| s) {
                 // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
                 let s = dir + v;
                 let len2 = s.dot(s);
