@@ -387,6 +387,47 @@ pub fn specular_albedo(n_dot_v: f32, roughness: f32, f0: Vec3) -> Vec3 {
     (f0 * a + Vec3::splat(b)).max(Vec3::ZERO).min(Vec3::ONE)
 }
 
+/// [`specular_albedo`] of eight lanes, bit for bit: the table coordinates lane-wise (the
+/// roughness row per lane, by the same expression), the four entries of each lane's cell
+/// gathered, the bilinear blend and the clamp lane-wise in the same order.
+#[must_use]
+pub fn specular_albedo_x8(n_dot_v: F8, roughness: &[f32; 8], f0: Vec3x8) -> Vec3x8 {
+    let lut = albedo_lut();
+    let x = saturate_x8(n_dot_v).sqrt() * F8::splat((ALBEDO_LUT_COS - 1) as f32);
+    let xs = x.to_array();
+    let (mut fx, mut fy) = ([0.0_f32; 8], [0.0_f32; 8]);
+    let mut cell = [[(0.0_f32, 0.0_f32); 4]; 8];
+    for i in 0..8 {
+        let y = (clamp_roughness(roughness[i]) - MIN_ROUGHNESS) / (1.0 - MIN_ROUGHNESS)
+            * (ALBEDO_LUT_ROUGHNESS - 1) as f32;
+        let (x0, y0) = (
+            (xs[i] as usize).min(ALBEDO_LUT_COS - 2),
+            (y as usize).min(ALBEDO_LUT_ROUGHNESS - 2),
+        );
+        (fx[i], fy[i]) = (xs[i] - x0 as f32, y - y0 as f32);
+        let at = |i: usize, j: usize| lut.entries[i * ALBEDO_LUT_COS + j];
+        cell[i] = [at(y0, x0), at(y0, x0 + 1), at(y0 + 1, x0), at(y0 + 1, x0 + 1)];
+    }
+    let entry = |k: usize| {
+        (
+            F8::from(cell.map(|c| c[k].0)),
+            F8::from(cell.map(|c| c[k].1)),
+        )
+    };
+    let lerp = |p: (F8, F8), q: (F8, F8), t: F8| (p.0 + (q.0 - p.0) * t, p.1 + (q.1 - p.1) * t);
+    let (fx, fy) = (F8::from(fx), F8::from(fy));
+    let lo = lerp(entry(0), entry(1), fx);
+    let hi = lerp(entry(2), entry(3), fx);
+    let (a, b) = lerp(lo, hi, fy);
+    let e = f0 * a + Vec3x8 { x: b, y: b, z: b };
+    let clamp = |c: F8| c.fast_max(F8::ZERO).fast_min(F8::ONE);
+    Vec3x8 {
+        x: clamp(e.x),
+        y: clamp(e.y),
+        z: clamp(e.z),
+    }
+}
+
 /// Reinhard tone mapping `c / (1 + c)` per channel: maps `[0, ∞)` to `[0, 1)`.
 /// NaN and negative components become 0, `+∞` becomes 1.
 #[inline]
@@ -927,6 +968,26 @@ mod tests {
                         scalar[i]
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn specular_albedo_lanes_equal_the_scalar_table_bit_for_bit() {
+        let specials = [f32::NAN, f32::INFINITY, -1.0, 0.0, 1.0, 2.0, 1e-9, 0.999_999_9];
+        for round in 0..2000 {
+            let f = |k: usize| ((round * 8 + k) as f32 * 0.618_034).fract();
+            let mut ndv: [f32; 8] = std::array::from_fn(f);
+            let mut rough: [f32; 8] = std::array::from_fn(|k| f(k + 3) * 1.2 - 0.1);
+            if round % 5 == 0 {
+                ndv[round % 8] = specials[round / 5 % 8];
+                rough[(round + 3) % 8] = specials[(round / 5 + 1) % 8];
+            }
+            let f0: [Vec3; 8] = std::array::from_fn(|k| Vec3::new(f(k + 1), f(k + 2), 0.04));
+            let got = specular_albedo_x8(F8::from(ndv), &rough, Vec3x8::from_lanes(&f0));
+            for (k, g) in got.to_lanes().iter().enumerate() {
+                let want = specular_albedo(ndv[k], rough[k], f0[k]);
+                assert_eq!(g.to_array().map(f32::to_bits), want.to_array().map(f32::to_bits));
             }
         }
     }

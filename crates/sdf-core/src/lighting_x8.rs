@@ -1,11 +1,12 @@
-//! [`cook_torrance`] for eight shading points at once, in SIMD lanes.
+//! [`cook_torrance`](crate::lighting::cook_torrance) for eight shading points at once, in
+//! SIMD lanes.
 //!
 //! The scalar function stays the definition: each lane repeats its operations in the same
 //! order (the same products, quotients, clamps and fall-backs), so lane `i` equals
 //! `cook_torrance(n[i], v[i], l[i], albedo[i], roughness[i], metallic[i])` bit for bit, NaN
 //! and infinite inputs included (tested below). The material's constants (the clamped albedo,
-//! `f0`, `α²`, Schlick's `k`) and the split-sum table's look-up ([`specular_albedo`]) are
-//! worked out per lane by the scalar functions themselves.
+//! `f0`, `α²`, Schlick's `k`) are worked out per lane by the scalar functions themselves, the
+//! split-sum table's look-up by [`specular_albedo_x8`].
 
 use std::f32::consts::PI;
 
@@ -13,15 +14,10 @@ use glam::Vec3;
 use wide::{CmpGt, CmpLt};
 
 use crate::lighting::{
-    ggx_alpha, saturate, schlick_k_direct, specular_albedo, COS_EPSILON, DIELECTRIC_F0,
+    ggx_alpha, saturate, saturate_x8, schlick_k_direct, specular_albedo_x8, COS_EPSILON,
+    DIELECTRIC_F0,
 };
 use crate::packet::{Vec3x8, F8, LANES};
-
-/// `saturate` lane-wise: `x` clamped to `[0, 1]`, NaN becoming 0 (as [`saturate`] does).
-#[inline]
-fn saturate8(x: F8) -> F8 {
-    x.cmp_gt(F8::ZERO).blend(x.fast_min(F8::ONE), F8::ZERO)
-}
 
 /// `clamp_nan_low(x, lo, 1)` lane-wise: `x.min(1)` where `x > lo`, else `lo`.
 #[inline]
@@ -33,7 +29,7 @@ fn clamp_low8(x: F8, lo: f32) -> F8 {
 /// `d_ggx(c, roughness)` lane-wise for `c` in `[0, 1]`, from `α²`.
 #[inline]
 fn d_ggx8(c: F8, a2: F8) -> F8 {
-    let c = saturate8(c);
+    let c = saturate_x8(c);
     let denom = c * c * (a2 - F8::ONE) + F8::ONE;
     a2 / (F8::splat(PI) * denom * denom)
 }
@@ -41,7 +37,7 @@ fn d_ggx8(c: F8, a2: F8) -> F8 {
 /// `g1_schlick(x, roughness)` lane-wise, from Schlick's `k`.
 #[inline]
 fn g1_schlick8(x: F8, k: F8) -> F8 {
-    let x = saturate8(x);
+    let x = saturate_x8(x);
     x / (x * (F8::ONE - k) + k)
 }
 
@@ -56,76 +52,105 @@ pub fn cook_torrance_x8(
     roughness: &[f32; LANES],
     metallic: &[f32; LANES],
 ) -> Vec3x8 {
-    let (zero, one) = (F8::ZERO, F8::ONE);
-    let n_dot_l = n.dot(l);
-    let lit = n_dot_l.cmp_gt(zero);
-    let n_dot_l = n_dot_l.fast_min(one);
-    let n_dot_v = clamp_low8(n.dot(v), COS_EPSILON);
-    // `half_vector(v, l)`.
-    let s = l + v;
-    let len2 = s.dot(s);
-    let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
-    let len = len2.sqrt();
-    let h = Vec3x8 {
-        x: ok.blend(s.x / len, v.x),
-        y: ok.blend(s.y / len, v.y),
-        z: ok.blend(s.z / len, v.z),
-    };
-    let v_dot_h = saturate8(v.dot(h));
-    // The material's constants, per lane, by the scalar functions.
-    let albedo: [Vec3; LANES] = albedo.map(|a| a.max(Vec3::ZERO).min(Vec3::ONE));
-    let metallic: [f32; LANES] = metallic.map(saturate);
-    let f0: [Vec3; LANES] =
-        std::array::from_fn(|i| Vec3::splat(DIELECTRIC_F0).lerp(albedo[i], metallic[i]));
-    let a2 = F8::from(roughness.map(|r| {
-        let a = ggx_alpha(r);
-        a * a
-    }));
-    let k = F8::from(roughness.map(schlick_k_direct));
-    let (albedo8, f08) = (Vec3x8::from_lanes(&albedo), Vec3x8::from_lanes(&f0));
-    // `fresnel_schlick(v·h, f0)`.
-    let m = one - saturate8(v_dot_h);
-    let m2 = m * m;
-    let f = f08 + (Vec3x8::splat(Vec3::ONE) - f08) * (m2 * m2 * m);
-    // `d_ggx_vectors(n, h, roughness)`: the precise form where `n·h > 0` and its
-    // denominator is positive, `d_ggx` otherwise.
-    let c = n.dot(h);
-    let facing = c.cmp_gt(zero);
-    let c = c.fast_min(one);
-    let cross = Vec3x8 {
-        x: n.y * h.z - h.y * n.z,
-        y: n.z * h.x - h.z * n.x,
-        z: n.x * h.y - h.x * n.y,
-    };
-    let s2 = cross.dot(cross).fast_min(one);
-    let denom = c * c * a2 + s2;
-    let precise = facing & denom.cmp_gt(zero);
-    let d = precise.blend(
-        a2 / (F8::splat(PI) * denom * denom),
-        d_ggx8(facing.blend(c, zero), a2),
-    );
-    let g = g1_schlick8(n_dot_v, k) * g1_schlick8(n_dot_l, k);
-    let specular = f * (d * g / (F8::splat(4.0) * n_dot_v * n_dot_l.fast_max(F8::splat(COS_EPSILON))));
-    // The table look-up only in lit lanes (the others are blended to 0 below).
-    let (ndv, lit_lanes) = (n_dot_v.to_array(), lit.move_mask());
-    let k_d = Vec3x8::from_lanes(&std::array::from_fn(|i| {
-        if lit_lanes & (1 << i) == 0 {
-            return Vec3::ZERO;
+    CookTorranceLanes::new(albedo, roughness, metallic).eval(n, v, l)
+}
+
+/// The material side of [`cook_torrance_x8`] for eight lanes (the clamped albedo and
+/// metalness, `f0`, `α²`, Schlick's `k`), worked out once for every light.
+#[derive(Clone, Copy, Debug)]
+pub struct CookTorranceLanes {
+    albedo: Vec3x8,
+    metallic: F8,
+    f0: Vec3x8,
+    a2: F8,
+    k: F8,
+    roughness: [f32; LANES],
+}
+
+impl CookTorranceLanes {
+    /// The lanes' constants, per lane by the scalar functions.
+    #[must_use]
+    pub fn new(
+        albedo: &[Vec3; LANES],
+        roughness: &[f32; LANES],
+        metallic: &[f32; LANES],
+    ) -> CookTorranceLanes {
+        let albedo: [Vec3; LANES] = albedo.map(|a| a.max(Vec3::ZERO).min(Vec3::ONE));
+        let metallic: [f32; LANES] = metallic.map(saturate);
+        let f0: [Vec3; LANES] =
+            std::array::from_fn(|i| Vec3::splat(DIELECTRIC_F0).lerp(albedo[i], metallic[i]));
+        CookTorranceLanes {
+            albedo: Vec3x8::from_lanes(&albedo),
+            metallic: F8::from(metallic),
+            f0: Vec3x8::from_lanes(&f0),
+            a2: F8::from(roughness.map(|r| {
+                let a = ggx_alpha(r);
+                a * a
+            })),
+            k: F8::from(roughness.map(schlick_k_direct)),
+            roughness: *roughness,
         }
-        (Vec3::ONE - specular_albedo(ndv[i], roughness[i], f0[i])) * (1.0 - metallic[i])
-    }));
-    let pi = F8::splat(PI);
-    let diffuse = k_d * albedo8;
-    let out = Vec3x8 {
-        x: diffuse.x / pi,
-        y: diffuse.y / pi,
-        z: diffuse.z / pi,
-    } + specular;
-    let out = out * (n_dot_l * pi);
-    Vec3x8 {
-        x: lit.blend(out.x, zero),
-        y: lit.blend(out.y, zero),
-        z: lit.blend(out.z, zero),
+    }
+
+    /// The BRDF term toward the light `l` from the viewer `v` at the normals `n`.
+    #[must_use]
+    pub fn eval(&self, n: Vec3x8, v: Vec3x8, l: Vec3x8) -> Vec3x8 {
+        let (zero, one) = (F8::ZERO, F8::ONE);
+        let (a2, k, f08) = (self.a2, self.k, self.f0);
+        let n_dot_l = n.dot(l);
+        let lit = n_dot_l.cmp_gt(zero);
+        let n_dot_l = n_dot_l.fast_min(one);
+        let n_dot_v = clamp_low8(n.dot(v), COS_EPSILON);
+        // `half_vector(v, l)`.
+        let s = l + v;
+        let len2 = s.dot(s);
+        let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
+        let len = len2.sqrt();
+        let h = Vec3x8 {
+            x: ok.blend(s.x / len, v.x),
+            y: ok.blend(s.y / len, v.y),
+            z: ok.blend(s.z / len, v.z),
+        };
+        let v_dot_h = saturate_x8(v.dot(h));
+        // `fresnel_schlick(v·h, f0)`.
+        let m = one - saturate_x8(v_dot_h);
+        let m2 = m * m;
+        let f = f08 + (Vec3x8::splat(Vec3::ONE) - f08) * (m2 * m2 * m);
+        // `d_ggx_vectors(n, h, roughness)`: the precise form where `n·h > 0` and its
+        // denominator is positive, `d_ggx` otherwise.
+        let c = n.dot(h);
+        let facing = c.cmp_gt(zero);
+        let c = c.fast_min(one);
+        let cross = Vec3x8 {
+            x: n.y * h.z - h.y * n.z,
+            y: n.z * h.x - h.z * n.x,
+            z: n.x * h.y - h.x * n.y,
+        };
+        let s2 = cross.dot(cross).fast_min(one);
+        let denom = c * c * a2 + s2;
+        let precise = facing & denom.cmp_gt(zero);
+        let d = precise.blend(
+            a2 / (F8::splat(PI) * denom * denom),
+            d_ggx8(facing.blend(c, zero), a2),
+        );
+        let g = g1_schlick8(n_dot_v, k) * g1_schlick8(n_dot_l, k);
+        let cos_l = n_dot_l.fast_max(F8::splat(COS_EPSILON));
+        let specular = f * (d * g / (F8::splat(4.0) * n_dot_v * cos_l));
+        let e_spec = specular_albedo_x8(n_dot_v, &self.roughness, f08);
+        let k_d = (Vec3x8::splat(Vec3::ONE) - e_spec) * (one - self.metallic);
+        let pi = F8::splat(PI);
+        let diffuse = k_d * self.albedo;
+        let out = Vec3x8 {
+            x: diffuse.x / pi,
+            y: diffuse.y / pi,
+            z: diffuse.z / pi,
+        } + specular;
+        let out = out * (n_dot_l * pi);
+        Vec3x8 {
+            x: lit.blend(out.x, zero),
+            y: lit.blend(out.y, zero),
+            z: lit.blend(out.z, zero),
+        }
     }
 }
 

@@ -15,7 +15,7 @@ use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
 use crate::accel::{march_layout_into_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
-use crate::lighting_x8::cook_torrance_x8;
+use crate::lighting_x8::CookTorranceLanes;
 use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
@@ -318,7 +318,7 @@ impl<S: Sdf> SceneShader<'_, S> {
     }
 
     /// [`SceneShader::light_terms`] of eight surface points in SIMD lanes: the incident light,
-    /// Lambert, the Blinn-Phong half vector and Cook-Torrance ([`cook_torrance_x8`])
+    /// Lambert, the Blinn-Phong half vector and Cook-Torrance ([`CookTorranceLanes`])
     /// lane-wise, with the same operations in the same order (the highlight's `powf` per
     /// lane), so each lane's terms equal the scalar ones bit for bit. `mats` are the lanes'
     /// materials as `light_terms` gets them (a procedural lane's with its pattern applied),
@@ -340,7 +340,10 @@ impl<S: Sdf> SceneShader<'_, S> {
             Vec3x8::from_lanes(views),
         );
         let albedos = mats.each_ref().map(|m| m.albedo);
-        let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
+        let pbr = (e.shading == ShadingModel::Pbr).then(|| {
+            let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
+            CookTorranceLanes::new(&albedos, &rough, &metal)
+        });
         let albedo = Vec3x8::from_lanes(&albedos);
         let specular = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular));
         let shiny: [bool; LANES] = std::array::from_fn(|i| {
@@ -387,8 +390,8 @@ impl<S: Sdf> SceneShader<'_, S> {
             let n_dot_l = n.dot(dir);
             let lambert = saturate(n_dot_l);
             let diffuse = albedo * lambert;
-            let f = if e.shading == ShadingModel::Pbr {
-                cook_torrance_x8(n, v, dir, &albedos, &rough, &metal)
+            let f = if let Some(pbr) = &pbr {
+                pbr.eval(n, v, dir)
             } else if shiny.iter().any(|&s| s) {
                 // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
                 let s = dir + v;

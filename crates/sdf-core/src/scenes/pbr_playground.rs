@@ -3,14 +3,14 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
 use crate::packet::{round_x8, sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::primitives::{sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
-use crate::sdf::{Sample, Sdf};
+use crate::sdf::{MaterialId, Sample, Sdf};
 
 /// Grid of spheres varying PBR roughness (columns) and metallic (rows).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -182,6 +182,16 @@ impl Sdf for PbrPlayground {
         })
     }
 
+    /// The spheres are exact and inside the layout's box: where the floor is nearer than
+    /// the box, the field is the floor's bit for bit.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        let alone = self.layout().map_or(0, |l| {
+            floor_nearer_than_parts_x8(&[l.bounds], 0.0, p, radius)
+        });
+        (alone, Self::FLOOR)
+    }
+
     /// The floor `y = 0` and the box around the 5 × 5 spheres.
     #[inline]
     fn layout(&self) -> Option<Layout> {
@@ -211,6 +221,20 @@ mod layout_tests {
             layout_violation(&PbrPlayground, &layout, region, 200_000, 1.0),
             None
         );
+    }
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit() {
+        let everywhere = Aabb::new(Vec3::new(-6.0, -0.5, -6.0), Vec3::new(6.0, 6.0, 4.0));
+        let low = Aabb::new(Vec3::new(-5.0, 0.0, -5.0), Vec3::new(5.0, 0.05, 3.0));
+        for (region, radius) in [(everywhere, 0.0), (low, 0.0), (low, 0.02)] {
+            let (bad, claimed) =
+                crate::accel::floor_alone_violation(&PbrPlayground, 0.0, region, 3000, radius);
+            assert_eq!(bad, None);
+            // Under the spheres' box the whole low slab is floor; above it, not everything.
+            assert!(claimed > 1000, "{claimed}");
+            assert!(radius > 0.0 || region == low || claimed < 24_000, "{claimed}");
+        }
     }
 
     #[test]
