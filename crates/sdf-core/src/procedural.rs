@@ -27,8 +27,11 @@
 
 use glam::Vec3;
 
+use crate::accel::textbook;
 use crate::noise::fade;
+use crate::packet::Vec3x8;
 use crate::scene::Material;
+use crate::volume_x8::fbm3_x8;
 
 /// Largest `|∇n|` of [`value_noise3`]: `2 · 15/8 · √3 ≈ 6.50`.
 pub const NOISE3_GRADIENT_BOUND: f32 = 2.0 * 1.875 * 1.732_050_8;
@@ -314,11 +317,46 @@ impl Procedural {
         if !(self.bump > 0.0) {
             return n;
         }
+        let heights = self.bump_samples(p).map(|q| self.bump_height(q));
+        self.normal_from_heights(n, &heights)
+    }
+
+    /// Where [`Procedural::bumped_normal`]'s central differences sample the height: `p ± h e`
+    /// for `e` = x, y, z in that order.
+    #[inline]
+    fn bump_samples(&self, p: Vec3) -> [Vec3; 6] {
         let h = BUMP_H / self.scale;
-        let d = |e: Vec3| (self.bump_height(p + e * h) - self.bump_height(p - e * h)) / (2.0 * h);
-        let g = Vec3::new(d(Vec3::X), d(Vec3::Y), d(Vec3::Z));
+        let (x, y, z) = (Vec3::X * h, Vec3::Y * h, Vec3::Z * h);
+        [p + x, p - x, p + y, p - y, p + z, p - z]
+    }
+
+    /// The bumped normal from the heights at [`Procedural::bump_samples`].
+    #[inline]
+    fn normal_from_heights(&self, n: Vec3, heights: &[f32; 6]) -> Vec3 {
+        let h = BUMP_H / self.scale;
+        let d = |i: usize| (heights[2 * i] - heights[2 * i + 1]) / (2.0 * h);
+        let g = Vec3::new(d(0), d(1), d(2));
         let tangential = g - g.dot(n) * n;
         (n - self.bump * tangential).normalize_or(n)
+    }
+
+    /// The grain height at `p` and the bumped normal there, as [`Procedural::bump_height`]
+    /// and [`Procedural::bumped_normal`] give them bit for bit, with the seven heights in the
+    /// lanes of one [`fbm3_x8`]; `None` without a bump or under [`textbook`] (the plain
+    /// functions then).
+    #[inline]
+    #[must_use]
+    pub fn bumped_x8(&self, p: Vec3, n: Vec3) -> Option<(f32, Vec3)> {
+        if textbook() || !(self.bump > 0.0) {
+            return None;
+        }
+        let s = self.bump_samples(p);
+        let points = [p, s[0], s[1], s[2], s[3], s[4], s[5], p];
+        let scale = self.scale * BUMP_FREQUENCY;
+        let q = Vec3x8::from_lanes(&points.map(|x| (x - self.origin) * scale));
+        let h = fbm3_x8(q, BUMP_OCTAVES).to_array();
+        let heights = [h[1], h[2], h[3], h[4], h[5], h[6]];
+        Some((h[0], self.normal_from_heights(n, &heights)))
     }
 
     /// The surface parameters at `p` with geometric normal `n`.
@@ -326,6 +364,7 @@ impl Procedural {
     #[must_use]
     pub fn surface(&self, p: Vec3, n: Vec3) -> Surface {
         let q = (p - self.origin) * self.scale;
+        let bumped = self.bumped_x8(p, n);
         let (albedo, roughness, metallic): (Vec3, f32, f32) = match self.kind {
             ProceduralKind::Wood => {
                 let r = Vec3::new(q.x, 0.0, q.z).length() + 0.12 * fbm3(q * 2.0, PATTERN_OCTAVES);
@@ -349,7 +388,7 @@ impl Procedural {
             }
             ProceduralKind::Plastic => (self.tint, 0.25, 0.0),
             ProceduralKind::Leather => {
-                let h = self.bump_height(p);
+                let h = bumped.map_or_else(|| self.bump_height(p), |(h, _)| h);
                 let albedo = Vec3::new(0.30, 0.16, 0.08) * (0.8 + 0.2 * h);
                 (albedo, 0.72 - 0.1 * h, 0.0)
             }
@@ -363,7 +402,7 @@ impl Procedural {
             albedo: (albedo * tint).clamp(Vec3::ZERO, Vec3::ONE),
             roughness: roughness.clamp(0.02, 1.0),
             metallic: metallic.clamp(0.0, 1.0),
-            normal: self.bumped_normal(p, n),
+            normal: bumped.map_or_else(|| self.bumped_normal(p, n), |(_, n)| n),
         }
     }
 }
@@ -461,6 +500,27 @@ mod tests {
         for (p, n) in points() {
             assert_eq!(flat.bumped_normal(p, n), n);
         }
+    }
+
+    #[test]
+    fn the_bump_in_lanes_equals_the_plain_functions_bit_for_bit() {
+        let far = Procedural {
+            origin: Vec3::new(3e5, -2e4, 7.0),
+            ..Procedural::new(ProceduralKind::Leather, Vec3::ZERO, 1.0, Vec3::ONE)
+        };
+        let mut checked = 0;
+        for m in all().chain([far]) {
+            for (p, n) in points() {
+                let (h, b) = m.bumped_x8(p, n).expect("a bump");
+                assert_eq!(h.to_bits(), m.bump_height(p).to_bits(), "{:?} {p}", m.kind);
+                let want = m.bumped_normal(p, n);
+                assert_eq!(b.to_array().map(f32::to_bits), want.to_array().map(f32::to_bits));
+                checked += 1;
+            }
+            let flat = Procedural { bump: 0.0, ..m };
+            assert_eq!(flat.bumped_x8(Vec3::ONE, Vec3::Y), None);
+        }
+        assert_eq!(checked, 6 * 400);
     }
 
     #[test]
