@@ -173,22 +173,27 @@ impl<S: Sdf> SceneShader<'_, S> {
             }
             // Each lit lane's material and shading normal: a procedural lane's pattern is
             // evaluated here, once (counted where its colour is summed).
-            let mut mats: [Material; LANES] = materials.map(|id| *scene.material(id));
+            let mut applied: [Option<Material>; LANES] = [None; LANES];
             for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
-                if mats[i].procedural.is_some() {
+                if scene.material(materials[i]).procedural.is_some() {
                     let mut uncounted = Counters::default();
                     let (m, n) =
                         self.patterned(points[i], normals[i], materials[i], &mut uncounted);
                     lit_normals[i] = n;
-                    mats[i] = *m;
+                    applied[i] = Some(*m);
                 }
             }
+            let mats: [&Material; LANES] = std::array::from_fn(|i| {
+                applied[i]
+                    .as_ref()
+                    .unwrap_or_else(|| scene.material(materials[i]))
+            });
             if self.light_terms_have_packet_form() {
                 self.light_terms_with_x8(&points, &lit_normals, &views, &materials, &mats, &mut terms);
             } else {
                 for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
                     let (p, n) = (points[i], lit_normals[i]);
-                    terms[i] = self.light_terms(p, n, views[i], materials[i], &mats[i]);
+                    terms[i] = self.light_terms(p, n, views[i], materials[i], mats[i]);
                 }
             }
             if self.plan.shadow_lights() > 0 {
@@ -313,7 +318,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         ids: &[u16; LANES],
         out: &mut [LightTerms; LANES],
     ) {
-        let mats = ids.map(|id| *self.scene.material(id));
+        let mats = ids.map(|id| self.scene.material(id));
         self.light_terms_with_x8(points, normals, views, ids, &mats, out);
     }
 
@@ -329,7 +334,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         normals: &[Vec3; LANES],
         views: &[Vec3; LANES],
         ids: &[u16; LANES],
-        mats: &[Material; LANES],
+        mats: &[&Material; LANES],
         out: &mut [LightTerms; LANES],
     ) {
         let scene = self.scene;
