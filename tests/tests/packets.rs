@@ -115,6 +115,35 @@ fn scene_march_less_equals_the_converged_plain_loop() {
 }
 
 #[test]
+fn booleans_march_less_equals_the_converged_plain_loop() {
+    // The sharp operators march through the objects' boxes (`layout_parts`), the smooth
+    // ones through the layout's one box.
+    let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Round), 0.3);
+    let scenes = [
+        BooleansScene::new(BoolOp::Union, None, 0.2),
+        BooleansScene::new(BoolOp::Subtract, None, 0.2),
+        BooleansScene::new(BoolOp::Intersect, None, 0.2),
+        smooth,
+    ];
+    for sdf in scenes {
+        let mut scene = BooleansScene::scene(sdf);
+        let fast = SceneShader::new(&scene);
+        let (fast_img, fc) = render_packets(&fast);
+        scene.march.max_steps = 4096;
+        let plain = SceneShader::new(&scene).with_march_less(false);
+        let (plain_img, pc) = render_packets(&plain);
+        let cmp = compare(
+            &frame_image(&fast_img),
+            &frame_image(&plain_img),
+            &Tolerance::STRICT_RENDER,
+        );
+        assert!(cmp.within(&Tolerance::STRICT_RENDER), "{sdf:?}: {cmp:?}");
+        assert!(fc.primary_steps * 2 < pc.primary_steps, "{sdf:?}");
+        assert_eq!(fc.nonfinite_pixels, 0);
+    }
+}
+
+#[test]
 fn chapter_two_packets_equal_the_plain_loop() {
     let args = <ch02_3d::Args as clap::Parser>::parse_from(["ch02-3d", "--plain-march"]);
     for mode in [

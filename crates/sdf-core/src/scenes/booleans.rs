@@ -96,6 +96,33 @@ impl BooleansScene {
     /// Where the point light sits: above and to the front left.
     pub const LIGHT_POSITION: Vec3 = Vec3::new(-4.0, 7.5, -4.5);
 
+    /// With sharp operators, a box around each of the six objects (`centre ± (half + 0.02)`,
+    /// each pair's box holding both its spheres): the layout's parts.
+    pub const SHARP_PARTS: [Aabb; 6] = [
+        Self::around(Self::FRAME_CENTRE, Vec3::splat(Self::FRAME_HALF)),
+        Self::around(Self::CUBE_CENTRE, Vec3::splat(Self::CUBE_HALF)),
+        Self::around(Self::SPHERE_CENTRE, Vec3::splat(Self::SPHERE_RADIUS)),
+        Self::pair_box(0),
+        Self::pair_box(1),
+        Self::pair_box(2),
+    ];
+
+    /// The box `centre ± (half + 0.02)`.
+    const fn around(c: Vec3, h: Vec3) -> Aabb {
+        let m = 0.02;
+        Aabb::new(
+            Vec3::new(c.x - h.x - m, c.y - h.y - m, c.z - h.z - m),
+            Vec3::new(c.x + h.x + m, c.y + h.y + m, c.z + h.z + m),
+        )
+    }
+
+    /// The box around pair `i`'s two spheres (sharp operators).
+    const fn pair_box(i: usize) -> Aabb {
+        let (a, o, r) = (Self::PAIR_AXIS, Self::PAIR_OFFSETS[i], Self::PAIR_RADIUS);
+        let half = Vec3::new((a.x * o).abs() + r, (a.y * o).abs() + r, (a.z * o).abs() + r);
+        Self::around(Self::PAIR_CENTRES[i], half)
+    }
+
     /// A scene showing `op` on the pairs, `smooth` with reach `k` everywhere.
     #[must_use]
     pub const fn new(op: BoolOp, smooth: Option<SmoothKind>, k: f32) -> BooleansScene {
@@ -395,6 +422,17 @@ impl Sdf for BooleansScene {
         }
     }
 
+    /// [`BooleansScene::SHARP_PARTS`] with sharp operators; with a smooth kind none (the
+    /// layout's one box, grown for the blend, stands in).
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        if self.k() > 0.0 {
+            &[]
+        } else {
+            &Self::SHARP_PARTS
+        }
+    }
+
     /// The floor `y = 0` and the box around the frame, the cut cube and sphere and the three
     /// pairs (each pair's spheres grown by half the blend width, which bounds every smooth
     /// union). Subtractions and intersections only remove, so their first shape bounds them.
@@ -455,6 +493,28 @@ mod layout_tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn sharp_parts_hold_every_object() {
+        let region = Aabb::new(Vec3::new(-7.0, -1.0, -5.0), Vec3::new(7.0, 7.0, 7.0));
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            let scene = BooleansScene::new(op, None, 0.3);
+            let layout = scene.layout().unwrap();
+            let parts = scene.layout_parts();
+            assert_eq!(parts.len(), 6);
+            assert!(parts
+                .iter()
+                .all(|p| layout.bounds.contains(p.min) && layout.bounds.contains(p.max)));
+            let check = |parts: &[Aabb]| {
+                crate::accel::parts_violation(&scene, layout.floor, parts, region, 100_000, 1.0)
+            };
+            assert_eq!(check(parts), None, "{op:?}");
+            // The check is real: without the frame's box its surface lies outside the rest.
+            assert!(check(&parts[1..]).is_some(), "{op:?}");
+        }
+        let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Quadratic), 0.3);
+        assert!(smooth.layout_parts().is_empty());
     }
 
     #[test]
