@@ -114,32 +114,37 @@ fn scene_march_less_equals_the_converged_plain_loop() {
     }
 }
 
+/// Marching less (the layout and its parts) against the plain loop given steps enough to
+/// converge: within `STRICT_RENDER`, and fewer than half the primary steps.
+fn assert_march_less_converges<S: Sdf>(mut scene: Scene<S>, label: &str) {
+    let fast = SceneShader::new(&scene);
+    let (fast_img, fc) = render_packets(&fast);
+    scene.march.max_steps = 4096;
+    let plain = SceneShader::new(&scene).with_march_less(false);
+    let (plain_img, pc) = render_packets(&plain);
+    let cmp = compare(
+        &frame_image(&fast_img),
+        &frame_image(&plain_img),
+        &Tolerance::STRICT_RENDER,
+    );
+    assert!(cmp.within(&Tolerance::STRICT_RENDER), "{label}: {cmp:?}");
+    assert!(fc.primary_steps * 2 < pc.primary_steps, "{label}");
+    assert_eq!(fc.nonfinite_pixels, 0);
+}
+
 #[test]
-fn booleans_march_less_equals_the_converged_plain_loop() {
+fn booleans_and_materials_march_less_equals_the_converged_plain_loop() {
     // The sharp operators march through the objects' boxes (`layout_parts`), the smooth
-    // ones through the layout's one box.
+    // ones through the layout's one box; chapter 13's objects have a box each.
     let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Round), 0.3);
-    let scenes = [
-        BooleansScene::new(BoolOp::Union, None, 0.2),
-        BooleansScene::new(BoolOp::Subtract, None, 0.2),
-        BooleansScene::new(BoolOp::Intersect, None, 0.2),
-        smooth,
-    ];
-    for sdf in scenes {
-        let mut scene = BooleansScene::scene(sdf);
-        let fast = SceneShader::new(&scene);
-        let (fast_img, fc) = render_packets(&fast);
-        scene.march.max_steps = 4096;
-        let plain = SceneShader::new(&scene).with_march_less(false);
-        let (plain_img, pc) = render_packets(&plain);
-        let cmp = compare(
-            &frame_image(&fast_img),
-            &frame_image(&plain_img),
-            &Tolerance::STRICT_RENDER,
-        );
-        assert!(cmp.within(&Tolerance::STRICT_RENDER), "{sdf:?}: {cmp:?}");
-        assert!(fc.primary_steps * 2 < pc.primary_steps, "{sdf:?}");
-        assert_eq!(fc.nonfinite_pixels, 0);
+    for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+        let scene = BooleansScene::scene(BooleansScene::new(op, None, 0.2));
+        assert_march_less_converges(scene, &format!("booleans {op:?}"));
+    }
+    assert_march_less_converges(BooleansScene::scene(smooth), "booleans, round union");
+    for angle in [0.7, 2.5] {
+        let scene = MaterialsScene::scene(MaterialsScene::KINDS, true, angle);
+        assert_march_less_converges(scene, &format!("materials, light {angle}"));
     }
 }
 

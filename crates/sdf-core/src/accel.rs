@@ -56,6 +56,16 @@ impl Aabb {
         Aabb { min, max }
     }
 
+    /// The box `centre ± (half + margin)`.
+    #[must_use]
+    pub const fn around(centre: Vec3, half: Vec3, margin: f32) -> Aabb {
+        let (c, h, m) = (centre, half, margin);
+        Aabb::new(
+            Vec3::new(c.x - h.x - m, c.y - h.y - m, c.z - h.z - m),
+            Vec3::new(c.x + h.x + m, c.y + h.y + m, c.z + h.z + m),
+        )
+    }
+
     /// The box grown by `margin` on every side.
     #[must_use]
     pub fn grown(self, margin: f32) -> Aabb {

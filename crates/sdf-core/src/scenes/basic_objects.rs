@@ -48,11 +48,7 @@ impl BasicObjects {
 
     /// The box `centre ± (half + 0.01)`.
     const fn around(c: Vec3, h: Vec3) -> Aabb {
-        let m = 0.01;
-        Aabb::new(
-            Vec3::new(c.x - h.x - m, c.y - h.y - m, c.z - h.z - m),
-            Vec3::new(c.x + h.x + m, c.y + h.y + m, c.z + h.z + m),
-        )
+        Aabb::around(c, h, 0.01)
     }
 
     /// The view of the talk's screenshot: slightly above, looking at the three objects.

@@ -109,11 +109,7 @@ impl BooleansScene {
 
     /// The box `centre ± (half + 0.02)`.
     const fn around(c: Vec3, h: Vec3) -> Aabb {
-        let m = 0.02;
-        Aabb::new(
-            Vec3::new(c.x - h.x - m, c.y - h.y - m, c.z - h.z - m),
-            Vec3::new(c.x + h.x + m, c.y + h.y + m, c.z + h.z + m),
-        )
+        Aabb::around(c, h, 0.02)
     }
 
     /// The box around pair `i`'s two spheres (sharp operators).

@@ -42,6 +42,18 @@ impl MaterialsScene {
         Vec3::new(0.85, 0.85, 0.85),
     ];
 
+    /// A box around each object (its extent plus 0.01): the layout's parts.
+    pub const PARTS: [Aabb; 5] = {
+        let (c, m) = (Self::CENTRES, 0.01);
+        [
+            Aabb::around(c[0], Vec3::splat(0.7), m),
+            Aabb::around(c[1], Vec3::splat(0.5), m),
+            Aabb::around(c[2], Vec3::new(0.5, 0.75, 0.5), m),
+            Aabb::around(c[3], Vec3::new(0.8, 0.25, 0.8), m),
+            Aabb::around(c[4], Vec3::splat(0.7), m),
+        ]
+    };
+
     /// The default assignment of kinds to the five objects.
     pub const KINDS: [ProceduralKind; 5] = ProceduralKind::ALL;
 
@@ -161,6 +173,12 @@ impl Sdf for MaterialsScene {
         (alone, Self::FLOOR)
     }
 
+    /// Each object in its own box ([`MaterialsScene::PARTS`]).
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        &Self::PARTS
+    }
+
     /// The floor `y = 0` and the box around the five objects.
     #[inline]
     fn layout(&self) -> Option<Layout> {
@@ -194,6 +212,16 @@ mod packet_tests {
             None
         );
         assert_eq!(lane_mismatch(&scene, region, 3000), None);
+        // Each object in its own box, inside the layout's; without the torus's it is caught.
+        let parts = scene.layout_parts();
+        assert!(parts
+            .iter()
+            .all(|p| layout.bounds.contains(p.min) && layout.bounds.contains(p.max)));
+        let check = |parts: &[Aabb]| {
+            crate::accel::parts_violation(&scene, layout.floor, parts, region, 200_000, 1.0)
+        };
+        assert_eq!(check(parts), None);
+        assert!(check(&[parts[0], parts[1], parts[2], parts[4]]).is_some());
     }
 
     #[test]
