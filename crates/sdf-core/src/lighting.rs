@@ -396,7 +396,10 @@ pub fn specular_albedo_x8(n_dot_v: F8, roughness: &[f32; 8], f0: Vec3x8) -> Vec3
     let x = saturate_x8(n_dot_v).sqrt() * F8::splat((ALBEDO_LUT_COS - 1) as f32);
     let xs = x.to_array();
     let (mut fx, mut fy) = ([0.0_f32; 8], [0.0_f32; 8]);
-    let mut cell = [[(0.0_f32, 0.0_f32); 4]; 8];
+    // The cell's corners: (row, column) = (y0, x0), (y0, x0 + 1), (y0 + 1, x0), (y0 + 1,
+    // x0 + 1), each an (A, B) pair.
+    let mut a = [[0.0_f32; 8]; 4];
+    let mut b = [[0.0_f32; 8]; 4];
     for i in 0..8 {
         let y = (clamp_roughness(roughness[i]) - MIN_ROUGHNESS) / (1.0 - MIN_ROUGHNESS)
             * (ALBEDO_LUT_ROUGHNESS - 1) as f32;
@@ -405,15 +408,13 @@ pub fn specular_albedo_x8(n_dot_v: F8, roughness: &[f32; 8], f0: Vec3x8) -> Vec3
             (y as usize).min(ALBEDO_LUT_ROUGHNESS - 2),
         );
         (fx[i], fy[i]) = (xs[i] - x0 as f32, y - y0 as f32);
-        let at = |i: usize, j: usize| lut.entries[i * ALBEDO_LUT_COS + j];
-        cell[i] = [at(y0, x0), at(y0, x0 + 1), at(y0 + 1, x0), at(y0 + 1, x0 + 1)];
+        let row = &lut.entries[y0 * ALBEDO_LUT_COS + x0..];
+        let next = &row[ALBEDO_LUT_COS..];
+        for (k, e) in [row[0], row[1], next[0], next[1]].into_iter().enumerate() {
+            (a[k][i], b[k][i]) = e;
+        }
     }
-    let entry = |k: usize| {
-        (
-            F8::from(cell.map(|c| c[k].0)),
-            F8::from(cell.map(|c| c[k].1)),
-        )
-    };
+    let entry = |k: usize| (F8::from(a[k]), F8::from(b[k]));
     let lerp = |p: (F8, F8), q: (F8, F8), t: F8| (p.0 + (q.0 - p.0) * t, p.1 + (q.1 - p.1) * t);
     let (fx, fy) = (F8::from(fx), F8::from(fy));
     let lo = lerp(entry(0), entry(1), fx);
