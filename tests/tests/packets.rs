@@ -87,36 +87,16 @@ fn scene_packets_equal_the_plain_loop_bit_for_bit() {
 #[test]
 fn scene_march_less_equals_the_converged_plain_loop() {
     for (shading, shadows) in all_modes() {
-        let mut scene = BasicObjects::scene(shading, shadows);
-        let fast = SceneShader::new(&scene);
-        assert!(fast.march_less);
-        let (fast_img, fc) = render_packets(&fast);
-        scene.march.max_steps = 4096;
-        let plain = SceneShader::new(&scene).with_march_less(false);
-        let (plain_img, pc) = render_packets(&plain);
-        let cmp = compare(
-            &frame_image(&fast_img),
-            &frame_image(&plain_img),
-            &Tolerance::STRICT_RENDER,
-        );
-        assert!(
-            cmp.within(&Tolerance::STRICT_RENDER),
-            "{shading:?} {shadows:?}: {cmp:?}"
-        );
+        let scene = BasicObjects::scene(shading, shadows);
+        assert!(SceneShader::new(&scene).march_less);
         // Marching less is the point: far fewer primary steps.
-        assert!(
-            fc.primary_steps * 4 < pc.primary_steps,
-            "{shading:?} {shadows:?}: {} vs {} steps",
-            fc.primary_steps,
-            pc.primary_steps
-        );
-        assert_eq!(fc.nonfinite_pixels, 0);
+        assert_march_less_converges(scene, &format!("{shading:?} {shadows:?}"), 4);
     }
 }
 
 /// Marching less (the layout and its parts) against the plain loop given steps enough to
-/// converge: within `STRICT_RENDER`, and fewer than half the primary steps.
-fn assert_march_less_converges<S: Sdf>(mut scene: Scene<S>, label: &str) {
+/// converge: within `STRICT_RENDER`, and fewer than `1 / fewer` of the primary steps.
+fn assert_march_less_converges<S: Sdf>(mut scene: Scene<S>, label: &str, fewer: u64) {
     let fast = SceneShader::new(&scene);
     let (fast_img, fc) = render_packets(&fast);
     scene.march.max_steps = 4096;
@@ -128,7 +108,12 @@ fn assert_march_less_converges<S: Sdf>(mut scene: Scene<S>, label: &str) {
         &Tolerance::STRICT_RENDER,
     );
     assert!(cmp.within(&Tolerance::STRICT_RENDER), "{label}: {cmp:?}");
-    assert!(fc.primary_steps * 2 < pc.primary_steps, "{label}");
+    assert!(
+        fc.primary_steps * fewer < pc.primary_steps,
+        "{label}: {} vs {} steps",
+        fc.primary_steps,
+        pc.primary_steps
+    );
     assert_eq!(fc.nonfinite_pixels, 0);
 }
 
@@ -139,12 +124,12 @@ fn booleans_and_materials_march_less_equals_the_converged_plain_loop() {
     let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Round), 0.3);
     for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
         let scene = BooleansScene::scene(BooleansScene::new(op, None, 0.2));
-        assert_march_less_converges(scene, &format!("booleans {op:?}"));
+        assert_march_less_converges(scene, &format!("booleans {op:?}"), 2);
     }
-    assert_march_less_converges(BooleansScene::scene(smooth), "booleans, round union");
+    assert_march_less_converges(BooleansScene::scene(smooth), "booleans, round union", 2);
     for angle in [0.7, 2.5] {
         let scene = MaterialsScene::scene(MaterialsScene::KINDS, true, angle);
-        assert_march_less_converges(scene, &format!("materials, light {angle}"));
+        assert_march_less_converges(scene, &format!("materials, light {angle}"), 2);
     }
 }
 

@@ -215,6 +215,21 @@ pub fn floor_nearer_than_parts_x8(parts: &[Aabb], floor: f32, p: Vec3x8, radius:
     objects.cmp_gt(floor).move_mask() as u32
 }
 
+/// [`floor_nearer_than_parts_x8`] with a layout's floor and box (no lane without a floor):
+/// the [`Sdf::floor_alone_x8`] of a scene `min(floor, objects)` whose objects are exact
+/// and lie in its layout's box.
+#[inline]
+#[must_use]
+pub fn floor_alone_in_layout_x8(layout: Option<Layout>, p: Vec3x8, radius: f32) -> u32 {
+    match layout {
+        Some(Layout {
+            floor: Some(h),
+            bounds,
+        }) => floor_nearer_than_parts_x8(&[bounds], h, p, radius),
+        _ => 0,
+    }
+}
+
 /// The layout's floor alone, `y = floor`, as a scene: the normals of floor points that
 /// [`Sdf::floor_alone_x8`] vouches for are taken from it.
 #[derive(Clone, Copy, Debug, PartialEq)]

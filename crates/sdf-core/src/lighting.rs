@@ -975,7 +975,16 @@ mod tests {
 
     #[test]
     fn specular_albedo_lanes_equal_the_scalar_table_bit_for_bit() {
-        let specials = [f32::NAN, f32::INFINITY, -1.0, 0.0, 1.0, 2.0, 1e-9, 0.999_999_9];
+        let specials = [
+            f32::NAN,
+            f32::INFINITY,
+            -1.0,
+            0.0,
+            1.0,
+            2.0,
+            1e-9,
+            0.999_999_9,
+        ];
         for round in 0..2000 {
             let f = |k: usize| ((round * 8 + k) as f32 * 0.618_034).fract();
             let mut ndv: [f32; 8] = std::array::from_fn(f);
@@ -988,7 +997,10 @@ mod tests {
             let got = specular_albedo_x8(F8::from(ndv), &rough, Vec3x8::from_lanes(&f0));
             for (k, g) in got.to_lanes().iter().enumerate() {
                 let want = specular_albedo(ndv[k], rough[k], f0[k]);
-                assert_eq!(g.to_array().map(f32::to_bits), want.to_array().map(f32::to_bits));
+                assert_eq!(
+                    g.to_array().map(f32::to_bits),
+                    want.to_array().map(f32::to_bits)
+                );
             }
         }
     }

@@ -11,7 +11,7 @@
 use std::f32::consts::PI;
 
 use glam::Vec3;
-use wide::{CmpGt, CmpLt};
+use wide::CmpGt;
 
 use crate::lighting::{
     ggx_alpha, saturate, saturate_x8, schlick_k_direct, specular_albedo_x8, COS_EPSILON,
@@ -24,6 +24,14 @@ use crate::packet::{Vec3x8, F8, LANES};
 fn clamp_low8(x: F8, lo: f32) -> F8 {
     let lo = F8::splat(lo);
     x.cmp_gt(lo).blend(x.fast_min(F8::ONE), lo)
+}
+
+/// [`half_vector`](crate::lighting::half_vector)`(v, l)` lane-wise, bit for bit: `v` where
+/// `|l + v|²` is not in `(1e-12, ∞)`.
+#[inline]
+#[must_use]
+pub fn half_vector_x8(v: Vec3x8, l: Vec3x8) -> Vec3x8 {
+    (l + v).normalized_or(v)
 }
 
 /// `d_ggx(c, roughness)` lane-wise for `c` in `[0, 1]`, from `α²`.
@@ -101,16 +109,7 @@ impl CookTorranceLanes {
         let lit = n_dot_l.cmp_gt(zero);
         let n_dot_l = n_dot_l.fast_min(one);
         let n_dot_v = clamp_low8(n.dot(v), COS_EPSILON);
-        // `half_vector(v, l)`.
-        let s = l + v;
-        let len2 = s.dot(s);
-        let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
-        let len = len2.sqrt();
-        let h = Vec3x8 {
-            x: ok.blend(s.x / len, v.x),
-            y: ok.blend(s.y / len, v.y),
-            z: ok.blend(s.z / len, v.z),
-        };
+        let h = half_vector_x8(v, l);
         let v_dot_h = saturate_x8(v.dot(h));
         // `fresnel_schlick(v·h, f0)`.
         let m = one - saturate_x8(v_dot_h);
@@ -180,7 +179,16 @@ mod tests {
     #[test]
     fn lanes_equal_the_scalar_function_bit_for_bit() {
         let mut r = stream(0x1234_5678);
-        let specials = [f32::NAN, f32::INFINITY, -f32::INFINITY, 0.0, -0.0, 1e-20, 2.0, -1.0];
+        let specials = [
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+            0.0,
+            -0.0,
+            1e-20,
+            2.0,
+            -1.0,
+        ];
         let unit = |r: &mut dyn FnMut() -> f32| {
             Vec3::new(r() * 2.0 - 1.0, r() * 2.0 - 1.0, r() * 2.0 - 1.0).normalize_or(Vec3::Y)
         };

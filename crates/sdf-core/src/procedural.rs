@@ -514,7 +514,10 @@ mod tests {
                 let (h, b) = m.bumped_x8(p, n).expect("a bump");
                 assert_eq!(h.to_bits(), m.bump_height(p).to_bits(), "{:?} {p}", m.kind);
                 let want = m.bumped_normal(p, n);
-                assert_eq!(b.to_array().map(f32::to_bits), want.to_array().map(f32::to_bits));
+                assert_eq!(
+                    b.to_array().map(f32::to_bits),
+                    want.to_array().map(f32::to_bits)
+                );
                 checked += 1;
             }
             let flat = Procedural { bump: 0.0, ..m };

@@ -1,7 +1,6 @@
 //! Surface normals of eight points at once: [`crate::normals`] lane by lane, bit for bit.
 
 use glam::Vec3;
-use wide::{CmpGt, CmpLt};
 
 use super::vec::{Vec3x8, F8};
 use crate::normals::NormalMethod;
@@ -67,15 +66,7 @@ pub fn normal_x8<S: Sdf + ?Sized>(
     h: f32,
     fallback: Vec3x8,
 ) -> Vec3x8 {
-    let g = gradient_x8(sdf, p, method, h);
-    let len2 = g.dot(g);
-    let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
-    let len = len2.sqrt();
-    Vec3x8 {
-        x: ok.blend(g.x / len, fallback.x),
-        y: ok.blend(g.y / len, fallback.y),
-        z: ok.blend(g.z / len, fallback.z),
-    }
+    gradient_x8(sdf, p, method, h).normalized_or(fallback)
 }
 
 #[cfg(test)]

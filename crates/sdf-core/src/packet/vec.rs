@@ -89,6 +89,22 @@ impl Vec3x8 {
         }
     }
 
+    /// Each lane divided by its length where the squared length is in `(1e-12, ∞)`, else
+    /// `fallback`'s lane (as [`crate::lighting::half_vector`] and [`crate::normal`] do it).
+    #[inline]
+    #[must_use]
+    pub fn normalized_or(self, fallback: Vec3x8) -> Vec3x8 {
+        use wide::{CmpGt, CmpLt};
+        let len2 = self.dot(self);
+        let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
+        let len = len2.sqrt();
+        Vec3x8 {
+            x: ok.blend(self.x / len, fallback.x),
+            y: ok.blend(self.y / len, fallback.y),
+            z: ok.blend(self.z / len, fallback.z),
+        }
+    }
+
     /// The largest component of each lane (glam's `max_element` order: `max(max(x, y), z)`).
     #[inline]
     #[must_use]

@@ -9,13 +9,13 @@
 
 use glam::{Vec2, Vec3};
 
-use wide::{CmpGt, CmpLt};
+use wide::CmpGt;
 
 use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
 use crate::accel::{march_layout_into_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
-use crate::lighting_x8::CookTorranceLanes;
+use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
 use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
@@ -189,7 +189,14 @@ impl<S: Sdf> SceneShader<'_, S> {
                     .unwrap_or_else(|| scene.material(materials[i]))
             });
             if self.light_terms_have_packet_form() {
-                self.light_terms_with_x8(&points, &lit_normals, &views, &materials, &mats, &mut terms);
+                self.light_terms_with_x8(
+                    &points,
+                    &lit_normals,
+                    &views,
+                    &materials,
+                    &mats,
+                    &mut terms,
+                );
             } else {
                 for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
                     let (p, n) = (points[i], lit_normals[i]);
@@ -399,15 +406,7 @@ impl<S: Sdf> SceneShader<'_, S> {
                 pbr.eval(n, v, dir)
             } else if shiny.iter().any(|&s| s) {
                 // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
-                let s = dir + v;
-                let len2 = s.dot(s);
-                let ok = len2.cmp_gt(F8::splat(1e-12)) & len2.cmp_lt(F8::splat(f32::INFINITY));
-                let len = len2.sqrt();
-                let h = Vec3x8 {
-                    x: ok.blend(s.x / len, v.x),
-                    y: ok.blend(s.y / len, v.y),
-                    z: ok.blend(s.z / len, v.z),
-                };
+                let h = half_vector_x8(v, dir);
                 let (ndh, ndl) = (saturate(n.dot(h)).to_array(), n_dot_l.to_array());
                 let mut highlight = [0.0; LANES];
                 for (i, h) in highlight.iter_mut().enumerate() {

@@ -115,7 +115,11 @@ impl BooleansScene {
     /// The box around pair `i`'s two spheres (sharp operators).
     const fn pair_box(i: usize) -> Aabb {
         let (a, o, r) = (Self::PAIR_AXIS, Self::PAIR_OFFSETS[i], Self::PAIR_RADIUS);
-        let half = Vec3::new((a.x * o).abs() + r, (a.y * o).abs() + r, (a.z * o).abs() + r);
+        let half = Vec3::new(
+            (a.x * o).abs() + r,
+            (a.y * o).abs() + r,
+            (a.z * o).abs() + r,
+        );
         Self::around(Self::PAIR_CENTRES[i], half)
     }
 

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
+use crate::accel::{floor_alone_in_layout_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -167,10 +167,10 @@ impl Sdf for MaterialsScene {
     /// the box, the field is the floor's bit for bit.
     #[inline]
     fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
-        let alone = self.layout().map_or(0, |l| {
-            floor_nearer_than_parts_x8(&[l.bounds], 0.0, p, radius)
-        });
-        (alone, Self::FLOOR)
+        (
+            floor_alone_in_layout_x8(self.layout(), p, radius),
+            Self::FLOOR,
+        )
     }
 
     /// Each object in its own box ([`MaterialsScene::PARTS`]).

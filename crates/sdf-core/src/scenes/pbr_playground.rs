@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
+use crate::accel::{floor_alone_in_layout_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -186,10 +186,10 @@ impl Sdf for PbrPlayground {
     /// the box, the field is the floor's bit for bit.
     #[inline]
     fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
-        let alone = self.layout().map_or(0, |l| {
-            floor_nearer_than_parts_x8(&[l.bounds], 0.0, p, radius)
-        });
-        (alone, Self::FLOOR)
+        (
+            floor_alone_in_layout_x8(self.layout(), p, radius),
+            Self::FLOOR,
+        )
     }
 
     /// The floor `y = 0` and the box around the 5 × 5 spheres.
@@ -233,7 +233,10 @@ mod layout_tests {
             assert_eq!(bad, None);
             // Under the spheres' box the whole low slab is floor; above it, not everything.
             assert!(claimed > 1000, "{claimed}");
-            assert!(radius > 0.0 || region == low || claimed < 24_000, "{claimed}");
+            assert!(
+                radius > 0.0 || region == low || claimed < 24_000,
+                "{claimed}"
+            );
         }
     }
 
