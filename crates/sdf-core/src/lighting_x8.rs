@@ -60,25 +60,32 @@ pub fn cook_torrance_x8(
     roughness: &[f32; LANES],
     metallic: &[f32; LANES],
 ) -> Vec3x8 {
-    CookTorranceLanes::new(albedo, roughness, metallic).eval(n, v, l)
+    CookTorranceLanes::new(n, v, albedo, roughness, metallic).eval(l)
 }
 
-/// The material side of [`cook_torrance_x8`] for eight lanes (the clamped albedo and
-/// metalness, `f0`, `α²`, Schlick's `k`), worked out once for every light.
+/// What [`cook_torrance_x8`] needs of eight surface points before the light: the clamped
+/// albedo and metalness, `f0`, `α²`, Schlick's `k`, and from the normal and the view `n·v`
+/// and the diffuse weight `k_d` (the split-sum table's look-up), worked out once for every
+/// light.
 #[derive(Clone, Copy, Debug)]
 pub struct CookTorranceLanes {
+    n: Vec3x8,
+    v: Vec3x8,
+    n_dot_v: F8,
     albedo: Vec3x8,
-    metallic: F8,
     f0: Vec3x8,
     a2: F8,
     k: F8,
-    roughness: [f32; LANES],
+    k_d: Vec3x8,
 }
 
 impl CookTorranceLanes {
-    /// The lanes' constants, per lane by the scalar functions.
+    /// The lanes' constants at normals `n` seen from `v`, the material's per lane by the
+    /// scalar functions.
     #[must_use]
     pub fn new(
+        n: Vec3x8,
+        v: Vec3x8,
         albedo: &[Vec3; LANES],
         roughness: &[f32; LANES],
         metallic: &[f32; LANES],
@@ -87,28 +94,34 @@ impl CookTorranceLanes {
         let metallic: [f32; LANES] = metallic.map(saturate);
         let f0: [Vec3; LANES] =
             std::array::from_fn(|i| Vec3::splat(DIELECTRIC_F0).lerp(albedo[i], metallic[i]));
+        let f0 = Vec3x8::from_lanes(&f0);
+        let n_dot_v = clamp_low8(n.dot(v), COS_EPSILON);
+        let e_spec = specular_albedo_x8(n_dot_v, roughness, f0);
+        let k_d = (Vec3x8::splat(Vec3::ONE) - e_spec) * (F8::ONE - F8::from(metallic));
         CookTorranceLanes {
+            n,
+            v,
+            n_dot_v,
             albedo: Vec3x8::from_lanes(&albedo),
-            metallic: F8::from(metallic),
-            f0: Vec3x8::from_lanes(&f0),
+            f0,
             a2: F8::from(roughness.map(|r| {
                 let a = ggx_alpha(r);
                 a * a
             })),
             k: F8::from(roughness.map(schlick_k_direct)),
-            roughness: *roughness,
+            k_d,
         }
     }
 
-    /// The BRDF term toward the light `l` from the viewer `v` at the normals `n`.
+    /// The BRDF term toward the light `l`.
     #[must_use]
-    pub fn eval(&self, n: Vec3x8, v: Vec3x8, l: Vec3x8) -> Vec3x8 {
+    pub fn eval(&self, l: Vec3x8) -> Vec3x8 {
         let (zero, one) = (F8::ZERO, F8::ONE);
+        let (n, v, n_dot_v) = (self.n, self.v, self.n_dot_v);
         let (a2, k, f08) = (self.a2, self.k, self.f0);
         let n_dot_l = n.dot(l);
         let lit = n_dot_l.cmp_gt(zero);
         let n_dot_l = n_dot_l.fast_min(one);
-        let n_dot_v = clamp_low8(n.dot(v), COS_EPSILON);
         let h = half_vector_x8(v, l);
         let v_dot_h = saturate_x8(v.dot(h));
         // `fresnel_schlick(v·h, f0)`.
@@ -135,10 +148,8 @@ impl CookTorranceLanes {
         let g = g1_schlick8(n_dot_v, k) * g1_schlick8(n_dot_l, k);
         let cos_l = n_dot_l.fast_max(F8::splat(COS_EPSILON));
         let specular = f * (d * g / (F8::splat(4.0) * n_dot_v * cos_l));
-        let e_spec = specular_albedo_x8(n_dot_v, &self.roughness, f08);
-        let k_d = (Vec3x8::splat(Vec3::ONE) - e_spec) * (one - self.metallic);
         let pi = F8::splat(PI);
-        let diffuse = k_d * self.albedo;
+        let diffuse = self.k_d * self.albedo;
         let out = Vec3x8 {
             x: diffuse.x / pi,
             y: diffuse.y / pi,

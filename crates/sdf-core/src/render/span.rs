@@ -354,7 +354,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         let albedos = mats.each_ref().map(|m| m.albedo);
         let pbr = (e.shading == ShadingModel::Pbr).then(|| {
             let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
-            CookTorranceLanes::new(&albedos, &rough, &metal)
+            CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
         });
         let albedo = Vec3x8::from_lanes(&albedos);
         let specular = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular));
@@ -403,7 +403,7 @@ impl<S: Sdf> SceneShader<'_, S> {
             let lambert = saturate(n_dot_l);
             let diffuse = albedo * lambert;
             let f = if let Some(pbr) = &pbr {
-                pbr.eval(n, v, dir)
+                pbr.eval(dir)
             } else if shiny.iter().any(|&s| s) {
                 // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
                 let h = half_vector_x8(v, dir);
