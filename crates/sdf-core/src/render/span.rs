@@ -104,10 +104,10 @@ impl<S: Sdf> SceneShader<'_, S> {
             Some(layout) => {
                 let reach = [scene.march.max_distance; LANES];
                 let m = &scene.march;
-                march_layout_into_x8(&scene.sdf, &layout, &rays, active, m, &reach, results);
+                march_layout_into_x8(&scene.sdf, &layout, rays, active, m, &reach, results);
             }
             None => {
-                let (o, d) = packet_of(&rays);
+                let (o, d) = packet_of(rays);
                 *results = march_x8(&scene.sdf, o, d, active, &scene.march).results;
             }
         }
@@ -225,7 +225,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         let direct_only = replay && !self.plan.fog;
         // With reflections, the span's reflection rays march in packets too (`reflect.rs`).
         let reflected = (!replay && self.reflections_have_packet_form())
-            .then(|| self.radiance_x8(&rays, active, &results, normals, materials, c));
+            .then(|| self.radiance_x8(rays, active, results, normals, materials, c));
         for i in 0..n {
             let r = results[i];
             let id = materials.map(|m| m[i]);

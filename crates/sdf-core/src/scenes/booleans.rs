@@ -115,11 +115,15 @@ impl BooleansScene {
     /// The box around pair `i`'s two spheres (sharp operators).
     const fn pair_box(i: usize) -> Aabb {
         let (a, o, r) = (Self::PAIR_AXIS, Self::PAIR_OFFSETS[i], Self::PAIR_RADIUS);
-        let half = Vec3::new(
-            (a.x * o).abs() + r,
-            (a.y * o).abs() + r,
-            (a.z * o).abs() + r,
-        );
+        // (`f32::abs` is `const` only from Rust 1.85, past the workspace's MSRV.)
+        const fn abs(x: f32) -> f32 {
+            if x < 0.0 {
+                -x
+            } else {
+                x
+            }
+        }
+        let half = Vec3::new(abs(a.x * o) + r, abs(a.y * o) + r, abs(a.z * o) + r);
         Self::around(Self::PAIR_CENTRES[i], half)
     }
 
