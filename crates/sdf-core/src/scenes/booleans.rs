@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -95,6 +95,37 @@ impl BooleansScene {
     pub const BOUNDING_MARGIN: f32 = 1.0;
     /// Where the point light sits: above and to the front left.
     pub const LIGHT_POSITION: Vec3 = Vec3::new(-4.0, 7.5, -4.5);
+
+    /// With sharp operators, a box around each of the six objects (`centre ± (half + 0.02)`,
+    /// each pair's box holding both its spheres): the layout's parts.
+    pub const SHARP_PARTS: [Aabb; 6] = [
+        Self::around(Self::FRAME_CENTRE, Vec3::splat(Self::FRAME_HALF)),
+        Self::around(Self::CUBE_CENTRE, Vec3::splat(Self::CUBE_HALF)),
+        Self::around(Self::SPHERE_CENTRE, Vec3::splat(Self::SPHERE_RADIUS)),
+        Self::pair_box(0),
+        Self::pair_box(1),
+        Self::pair_box(2),
+    ];
+
+    /// The box `centre ± (half + 0.02)`.
+    const fn around(c: Vec3, h: Vec3) -> Aabb {
+        Aabb::around(c, h, 0.02)
+    }
+
+    /// The box around pair `i`'s two spheres (sharp operators).
+    const fn pair_box(i: usize) -> Aabb {
+        let (a, o, r) = (Self::PAIR_AXIS, Self::PAIR_OFFSETS[i], Self::PAIR_RADIUS);
+        // (`f32::abs` is `const` only from Rust 1.85, past the workspace's MSRV.)
+        const fn abs(x: f32) -> f32 {
+            if x < 0.0 {
+                -x
+            } else {
+                x
+            }
+        }
+        let half = Vec3::new(abs(a.x * o) + r, abs(a.y * o) + r, abs(a.z * o) + r);
+        Self::around(Self::PAIR_CENTRES[i], half)
+    }
 
     /// A scene showing `op` on the pairs, `smooth` with reach `k` everywhere.
     #[must_use]
@@ -381,6 +412,31 @@ impl Sdf for BooleansScene {
         id.to_array().map(|x| x as MaterialId)
     }
 
+    /// With sharp operators every object's distance is at least its layout box's (the
+    /// objects are cut from shapes inside it), so where the floor is nearer than that box
+    /// the field is the floor's bit for bit; smooth kinds claim no lane.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        match self.layout() {
+            Some(l) if !(self.k() > 0.0) => (
+                floor_nearer_than_parts_x8(&[l.bounds], 0.0, p, radius),
+                Self::FLOOR,
+            ),
+            _ => (0, Self::FLOOR),
+        }
+    }
+
+    /// [`BooleansScene::SHARP_PARTS`] with sharp operators; with a smooth kind none (the
+    /// layout's one box, grown for the blend, stands in).
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        if self.k() > 0.0 {
+            &[]
+        } else {
+            &Self::SHARP_PARTS
+        }
+    }
+
     /// The floor `y = 0` and the box around the frame, the cut cube and sphere and the three
     /// pairs (each pair's spheres grown by half the blend width, which bounds every smooth
     /// union). Subtractions and intersections only remove, so their first shape bounds them.
@@ -420,6 +476,49 @@ mod layout_tests {
                 assert_eq!(mismatch, None, "{op:?} {smooth:?}");
             }
         }
+    }
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit_for_every_operator() {
+        let everywhere = Aabb::new(Vec3::new(-7.0, -0.5, -5.0), Vec3::new(7.0, 6.0, 7.0));
+        let low = Aabb::new(Vec3::new(-6.0, 0.0, -4.0), Vec3::new(6.0, 0.05, 6.0));
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            for smooth in [None, Some(SmoothKind::Quadratic)] {
+                let scene = BooleansScene::new(op, smooth, 0.3);
+                for (region, radius) in [(everywhere, 0.0), (low, 0.0), (low, 0.02)] {
+                    let (bad, claimed) =
+                        crate::accel::floor_alone_violation(&scene, 0.0, region, 2000, radius);
+                    assert_eq!(bad, None, "{op:?} {smooth:?}");
+                    // Sharp operators claim floor lanes; smooth kinds none.
+                    match smooth {
+                        None => assert!(claimed > 1000 && claimed < 16_000, "{claimed}"),
+                        Some(_) => assert_eq!(claimed, 0),
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn sharp_parts_hold_every_object() {
+        let region = Aabb::new(Vec3::new(-7.0, -1.0, -5.0), Vec3::new(7.0, 7.0, 7.0));
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            let scene = BooleansScene::new(op, None, 0.3);
+            let layout = scene.layout().unwrap();
+            let parts = scene.layout_parts();
+            assert_eq!(parts.len(), 6);
+            assert!(parts
+                .iter()
+                .all(|p| layout.bounds.contains(p.min) && layout.bounds.contains(p.max)));
+            let check = |parts: &[Aabb]| {
+                crate::accel::parts_violation(&scene, layout.floor, parts, region, 100_000, 1.0)
+            };
+            assert_eq!(check(parts), None, "{op:?}");
+            // The check is real: without the frame's box its surface lies outside the rest.
+            assert!(check(&parts[1..]).is_some(), "{op:?}");
+        }
+        let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Quadratic), 0.3);
+        assert!(smooth.layout_parts().is_empty());
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{floor_alone_in_layout_x8, Aabb, Layout};
 use crate::camera::{Camera, OrbitCamera};
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
@@ -41,6 +41,18 @@ impl MaterialsScene {
         Vec3::new(0.2, 0.7, 0.3),
         Vec3::new(0.85, 0.85, 0.85),
     ];
+
+    /// A box around each object (its extent plus 0.01): the layout's parts.
+    pub const PARTS: [Aabb; 5] = {
+        let (c, m) = (Self::CENTRES, 0.01);
+        [
+            Aabb::around(c[0], Vec3::splat(0.7), m),
+            Aabb::around(c[1], Vec3::splat(0.5), m),
+            Aabb::around(c[2], Vec3::new(0.5, 0.75, 0.5), m),
+            Aabb::around(c[3], Vec3::new(0.8, 0.25, 0.8), m),
+            Aabb::around(c[4], Vec3::splat(0.7), m),
+        ]
+    };
 
     /// The default assignment of kinds to the five objects.
     pub const KINDS: [ProceduralKind; 5] = ProceduralKind::ALL;
@@ -151,6 +163,22 @@ impl Sdf for MaterialsScene {
             .fast_min(sd_sphere_x8(p - c[4], 0.7))
     }
 
+    /// Every object is exact and inside the layout's box: where the floor is nearer than
+    /// the box, the field is the floor's bit for bit.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        (
+            floor_alone_in_layout_x8(self.layout(), p, radius),
+            Self::FLOOR,
+        )
+    }
+
+    /// Each object in its own box ([`MaterialsScene::PARTS`]).
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        &Self::PARTS
+    }
+
     /// The floor `y = 0` and the box around the five objects.
     #[inline]
     fn layout(&self) -> Option<Layout> {
@@ -171,7 +199,7 @@ impl Sdf for MaterialsScene {
 #[cfg(test)]
 mod packet_tests {
     use super::*;
-    use crate::accel::{layout_violation, Aabb};
+    use crate::accel::{floor_alone_violation, layout_violation, Aabb};
     use crate::packet::lane_mismatch;
 
     #[test]
@@ -184,5 +212,27 @@ mod packet_tests {
             None
         );
         assert_eq!(lane_mismatch(&scene, region, 3000), None);
+        // Each object in its own box, inside the layout's; without the torus's it is caught.
+        let parts = scene.layout_parts();
+        assert!(parts
+            .iter()
+            .all(|p| layout.bounds.contains(p.min) && layout.bounds.contains(p.max)));
+        let check = |parts: &[Aabb]| {
+            crate::accel::parts_violation(&scene, layout.floor, parts, region, 200_000, 1.0)
+        };
+        assert_eq!(check(parts), None);
+        assert!(check(&[parts[0], parts[1], parts[2], parts[4]]).is_some());
+    }
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit() {
+        // All over the scene, and on and just above the floor (where shadow rays start).
+        let everywhere = Aabb::new(Vec3::new(-8.0, -0.5, -6.0), Vec3::new(8.0, 6.0, 8.0));
+        let low = Aabb::new(Vec3::new(-5.0, 0.0, -4.0), Vec3::new(5.0, 0.05, 4.0));
+        for (region, radius) in [(everywhere, 0.0), (low, 0.0), (low, 0.02)] {
+            let (bad, claimed) = floor_alone_violation(&MaterialsScene, 0.0, region, 3000, radius);
+            assert_eq!(bad, None);
+            assert!(claimed > 2000 && claimed < 24_000, "{claimed}");
+        }
     }
 }
