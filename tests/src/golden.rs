@@ -111,6 +111,12 @@ pub fn frame_image(frame: &Frame) -> image::RgbImage {
         .expect("frame size matches")
 }
 
+/// Assert that two rendered frames agree within `tol` (the comparison is in the message).
+pub fn assert_frames_within(a: &Frame, b: &Frame, tol: &Tolerance, label: &str) {
+    let cmp = compare(&frame_image(a), &frame_image(b), tol);
+    assert!(cmp.within(tol), "{label}: {cmp:?}");
+}
+
 /// Where the golden image called `name` lives (`tests/golden/NAME.png`).
 #[must_use]
 pub fn golden_path(name: &str) -> PathBuf {

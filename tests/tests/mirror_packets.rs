@@ -17,7 +17,7 @@ use sdf_core::scene::Scene;
 use sdf_core::scenes::MirrorRoom;
 use sdf_core::shading::PixelShader;
 use sdf_core::Sdf;
-use sdf_tests::golden::{compare, frame_image, Tolerance};
+use sdf_tests::golden::{assert_frames_within, Tolerance};
 
 /// `set_textbook` switches the fast paths off for the whole process: the tests of this file
 /// take turns, so that one test's textbook frame does not change another's render.
@@ -107,12 +107,7 @@ fn assert_skipping_shadows_equals_marching_them(scene: &Scene<MirrorRoom>, label
     let (fast_img, fc) = render_packets(&fast);
     let plain = SceneShader::new(scene).with_march_less(false);
     let (plain_img, pc) = render_packets(&plain);
-    let cmp = compare(
-        &frame_image(&fast_img),
-        &frame_image(&plain_img),
-        &Tolerance::STRICT_RENDER,
-    );
-    assert!(cmp.within(&Tolerance::STRICT_RENDER), "{label}: {cmp:?}");
+    assert_frames_within(&fast_img, &plain_img, &Tolerance::STRICT_RENDER, label);
     assert_eq!(fc.nonfinite_pixels, 0, "{label}");
     assert_eq!(
         (
@@ -178,12 +173,7 @@ fn chapter_five_default_frame_on_both_paths() {
     set_textbook(true);
     let (book, bc) = render_packets(&shader);
     set_textbook(false);
-    let cmp = compare(
-        &frame_image(&fast),
-        &frame_image(&book),
-        &Tolerance::STRICT_RENDER,
-    );
-    assert!(cmp.within(&Tolerance::STRICT_RENDER), "{cmp:?}");
+    assert_frames_within(&fast, &book, &Tolerance::STRICT_RENDER, "textbook");
     assert!(
         fc.sdf_evals < bc.sdf_evals,
         "{} vs {}",

@@ -13,7 +13,7 @@ use sdf_core::scene::{ShadingModel, Shadows};
 use sdf_core::scenes::{BasicObjects, BooleansScene, MaterialsScene, PbrPlayground};
 use sdf_core::shading::PixelShader;
 use sdf_core::Sdf;
-use sdf_tests::golden::{compare, frame_image, Tolerance};
+use sdf_tests::golden::{assert_frames_within, Tolerance};
 
 const W: u32 = 320;
 const H: u32 = 180;
@@ -102,12 +102,7 @@ fn assert_march_less_converges<S: Sdf>(mut scene: Scene<S>, label: &str, fewer: 
     scene.march.max_steps = 4096;
     let plain = SceneShader::new(&scene).with_march_less(false);
     let (plain_img, pc) = render_packets(&plain);
-    let cmp = compare(
-        &frame_image(&fast_img),
-        &frame_image(&plain_img),
-        &Tolerance::STRICT_RENDER,
-    );
-    assert!(cmp.within(&Tolerance::STRICT_RENDER), "{label}: {cmp:?}");
+    assert_frames_within(&fast_img, &plain_img, &Tolerance::STRICT_RENDER, label);
     assert!(
         fc.primary_steps * fewer < pc.primary_steps,
         "{label}: {} vs {} steps",
