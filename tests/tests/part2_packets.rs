@@ -136,7 +136,7 @@ fn supersampling_in_packets_equals_the_plain_loop() {
         inner: &shader,
         first: &first.pixels,
         mask: &mask,
-        offsets: pattern.offsets(),
+        offsets: &pattern.offsets(),
     };
     assert_same(&render_plain(&refine), &render_packets(&refine), "adaptive");
 }

@@ -165,7 +165,7 @@ fn adaptive<S: Sdf>(scene: &Scene<S>, threshold: f32) -> (Frame, Counters, Vec<b
         inner: &shader,
         first: &first,
         mask: &mask,
-        offsets: Pattern::RotatedGrid.offsets(),
+        offsets: &Pattern::RotatedGrid.offsets(),
     };
     let c = c1.merge(render_shader(&mut f, &refine, false));
     (f, c, mask)

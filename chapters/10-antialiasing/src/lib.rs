@@ -10,7 +10,8 @@ use clap::Parser;
 use sdf_app::{
     render_scene, render_shader, Chapter, CommonArgs, Counters, Frame, FrameContext, Key,
 };
-use sdf_core::antialias::{adaptive_mask_into, AaMethod, ConeShader, Refine, Supersample};
+use glam::Vec2;
+use sdf_core::antialias::{adaptive_mask_into, AaMethod, ConeShader, Pattern, Refine, Supersample};
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
 use sdf_core::scenes::AntialiasScene;
@@ -48,14 +49,29 @@ pub fn render_aa<S: Sdf>(
     render_aa_with(frame, scene, method, show_mask, &mut AaBuffers::default())
 }
 
-/// What adaptive supersampling keeps between its passes (the first pass's pixels, the mask),
-/// reused from frame to frame.
+/// What supersampling keeps from frame to frame so that a frame allocates nothing: the
+/// pattern's offsets, and adaptive supersampling's first pass and mask.
 #[derive(Clone, Debug, Default)]
 pub struct AaBuffers {
     /// The first pass, packed.
     pub first: Vec<u32>,
     /// The pixels to refine.
     pub mask: Vec<bool>,
+    /// The pattern whose offsets `offsets` holds.
+    pub pattern: Option<Pattern>,
+    /// That pattern's offsets ([`Pattern::offsets`]).
+    pub offsets: Vec<Vec2>,
+}
+
+impl AaBuffers {
+    /// `pattern`'s offsets, computed when the pattern differs from the last frame's.
+    fn offsets(&mut self, pattern: Pattern) -> &[Vec2] {
+        if self.pattern != Some(pattern) {
+            self.offsets = pattern.offsets();
+            self.pattern = Some(pattern);
+        }
+        &self.offsets
+    }
 }
 
 /// [`render_aa`] with the buffers of adaptive supersampling kept in `buffers`.
@@ -69,11 +85,20 @@ pub fn render_aa_with<S: Sdf>(
     let shader = SceneShader::new(scene);
     match method {
         AaMethod::None => render_shader(frame, &shader, false),
-        AaMethod::Supersample(p) => render_shader(frame, &Supersample::new(&shader, p), false),
+        AaMethod::Supersample(p) => {
+            let offsets = buffers.offsets(p);
+            render_shader(frame, &Supersample::with_offsets(&shader, offsets), false)
+        }
         AaMethod::Cone => render_shader(frame, &ConeShader::new(shader), false),
         AaMethod::Adaptive { pattern, threshold } => {
             let first_counters = render_shader(frame, &shader, false);
-            let AaBuffers { first, mask } = buffers;
+            buffers.offsets(pattern);
+            let AaBuffers {
+                first,
+                mask,
+                offsets,
+                ..
+            } = buffers;
             adaptive_mask_into(&frame.pixels, frame.width, frame.height, threshold, mask);
             first.clear();
             first.extend_from_slice(&frame.pixels);
@@ -81,7 +106,7 @@ pub fn render_aa_with<S: Sdf>(
                 inner: &shader,
                 first,
                 mask,
-                offsets: pattern.offsets(),
+                offsets,
             };
             let c = first_counters.merge(render_shader(frame, &refine, false));
             if show_mask {

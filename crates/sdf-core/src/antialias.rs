@@ -333,8 +333,8 @@ impl<S: Sdf> SubpixelShader for SceneShader<'_, S> {
 pub struct Supersample<'a, T> {
     /// The shader sampled.
     pub inner: &'a T,
-    /// Sample offsets in the pixel.
-    pub offsets: Vec<Vec2>,
+    /// Sample offsets in the pixel (owned, or borrowed from a buffer kept across frames).
+    pub offsets: std::borrow::Cow<'a, [Vec2]>,
 }
 
 impl<'a, T: SubpixelShader> Supersample<'a, T> {
@@ -343,7 +343,17 @@ impl<'a, T: SubpixelShader> Supersample<'a, T> {
     pub fn new(inner: &'a T, pattern: Pattern) -> Supersample<'a, T> {
         Supersample {
             inner,
-            offsets: pattern.offsets(),
+            offsets: pattern.offsets().into(),
+        }
+    }
+
+    /// Supersample `inner` at `offsets` (a pattern's [`Pattern::offsets`] kept by the caller,
+    /// so that a frame allocates nothing).
+    #[must_use]
+    pub fn with_offsets(inner: &'a T, offsets: &'a [Vec2]) -> Supersample<'a, T> {
+        Supersample {
+            inner,
+            offsets: offsets.into(),
         }
     }
 }
@@ -505,7 +515,7 @@ pub struct Refine<'a, T> {
     /// Which pixels to refine.
     pub mask: &'a [bool],
     /// The extra samples' offsets.
-    pub offsets: Vec<Vec2>,
+    pub offsets: &'a [Vec2],
 }
 
 impl<T: SubpixelShader> PixelShader for Refine<'_, T> {
@@ -518,7 +528,7 @@ impl<T: SubpixelShader> PixelShader for Refine<'_, T> {
             return centre;
         }
         let mut sum = centre;
-        for o in &self.offsets {
+        for o in self.offsets {
             sum += self
                 .inner
                 .shade_at(x as f32 + o.x, y as f32 + o.y, width, height, c);
