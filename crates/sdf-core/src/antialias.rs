@@ -570,7 +570,7 @@ impl<T: SubpixelShader> PixelShader for Refine<'_, T> {
         if (0..len).any(refined) {
             shade_span_samples(
                 self.inner,
-                &self.offsets,
+                self.offsets,
                 x0,
                 y,
                 width,
