@@ -7,10 +7,10 @@
 //! `sdf_core::scenes::AntialiasScene`.
 
 use clap::Parser;
+use glam::Vec2;
 use sdf_app::{
     render_scene, render_shader, Chapter, CommonArgs, Counters, Frame, FrameContext, Key,
 };
-use glam::Vec2;
 use sdf_core::antialias::{adaptive_mask_into, AaMethod, ConeShader, Pattern, Refine, Supersample};
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;

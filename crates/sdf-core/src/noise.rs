@@ -478,7 +478,11 @@ mod tests {
         // The lemma: u'² <= (15/8)² · 4u(1−u), with equality at f = 1/2.
         for i in 0..=N {
             let (u, du) = fade64(grid(i));
-            assert!(du * du <= 1.875 * 1.875 * 4.0 * u * (1.0 - u) + 1e-12, "f = {}", grid(i));
+            assert!(
+                du * du <= 1.875 * 1.875 * 4.0 * u * (1.0 - u) + 1e-12,
+                "f = {}",
+                grid(i)
+            );
         }
         let (u, du) = fade64(0.5);
         assert!((du * du - 1.875 * 1.875 * 4.0 * u * (1.0 - u)).abs() < 1e-12);
@@ -499,8 +503,14 @@ mod tests {
                 }
             }
         }
-        assert!(largest <= f64::from(NOISE_GRADIENT_BOUND) + 1e-9, "{largest}");
-        assert!(largest >= f64::from(NOISE_GRADIENT_BOUND) - 1e-9, "not reached: {largest}");
+        assert!(
+            largest <= f64::from(NOISE_GRADIENT_BOUND) + 1e-9,
+            "{largest}"
+        );
+        assert!(
+            largest >= f64::from(NOISE_GRADIENT_BOUND) - 1e-9,
+            "not reached: {largest}"
+        );
     }
 
     #[test]
