@@ -103,3 +103,22 @@ pub fn per_frame<C: Chapter>(mut chapter: C, frames: u32) -> (u64, i64) {
     }
     window
 }
+
+/// Run `f` counted (on this thread and in a fresh pool of two render threads, each marked
+/// with [`count_this_thread`]) and assert that every chapter it measured with [`per_frame`]
+/// made no allocation per frame and did not grow.
+pub fn assert_chapters_allocate_nothing<const N: usize>(
+    f: impl FnOnce() -> [(&'static str, (u64, i64)); N] + Send,
+) {
+    // Counted: this thread and the render threads (not the test harness's own).
+    count_this_thread();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .start_handler(|_| count_this_thread())
+        .build()
+        .expect("a pool of two threads");
+    for (name, (allocs, growth)) in pool.install(f) {
+        assert_eq!(allocs, 0, "{name} allocates per frame ({growth} bytes)");
+        assert!(growth <= 0, "{name} grows by {growth} bytes");
+    }
+}

@@ -3,7 +3,7 @@
 //! the chapter's buffers. The counting allocator of `no_alloc.rs`, in a binary of its own
 //! (the counter is global).
 
-use sdf_tests::alloc::{count_this_thread, per_frame, Counting};
+use sdf_tests::alloc::{assert_chapters_allocate_nothing, per_frame, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -14,14 +14,7 @@ fn parse<A: clap::Parser>(name: &str) -> A {
 
 #[test]
 fn depth_of_field_and_cloud_packets_render_without_allocating() {
-    // Counted: this thread and the render threads (not the test harness's own).
-    count_this_thread();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .start_handler(|_| count_this_thread())
-        .build()
-        .unwrap();
-    let results = pool.install(|| {
+    assert_chapters_allocate_nothing(|| {
         let ch11 = ch11_camera_effects::Demo::new(&parse("ch11-camera-effects")).unwrap();
         let ch12 = ch12_clouds::Demo::new(&parse("ch12-clouds")).unwrap();
         [
@@ -29,8 +22,4 @@ fn depth_of_field_and_cloud_packets_render_without_allocating() {
             ("ch12-clouds", per_frame(ch12, 10)),
         ]
     });
-    for (name, (allocs, growth)) in results {
-        assert_eq!(allocs, 0, "{name} allocates per frame ({growth} bytes)");
-        assert!(growth <= 0, "{name} grows by {growth} bytes");
-    }
 }

@@ -5,7 +5,7 @@
 //! counter is global). Chapter 1 is not here: its tiny-skia overlay builds its paths and panel
 //! text anew each frame (a few small blocks, freed again; its memory stays flat).
 
-use sdf_tests::alloc::{count_this_thread, per_frame, Counting};
+use sdf_tests::alloc::{assert_chapters_allocate_nothing, per_frame, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -16,14 +16,7 @@ fn parse<A: clap::Parser>(name: &str) -> A {
 
 #[test]
 fn part_two_chapters_render_without_allocating() {
-    // Counted: this thread and the render threads (not the test harness's own).
-    count_this_thread();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .start_handler(|_| count_this_thread())
-        .build()
-        .unwrap();
-    let results = pool.install(|| {
+    assert_chapters_allocate_nothing(|| {
         let ch08 = ch08_domain::Demo::new(&parse("ch08-domain")).unwrap();
         let ch09 = ch09_occlusion::Demo::new(&parse("ch09-occlusion")).unwrap();
         let ch10 = ch10_antialiasing::Demo::new(&parse("ch10-antialiasing")).unwrap();
@@ -35,8 +28,4 @@ fn part_two_chapters_render_without_allocating() {
             ("ch13-materials", per_frame(ch13, 20)),
         ]
     });
-    for (name, (allocs, growth)) in results {
-        assert_eq!(allocs, 0, "{name} allocates per frame ({growth} bytes)");
-        assert!(growth <= 0, "{name} grows by {growth} bytes");
-    }
 }
