@@ -79,6 +79,55 @@ fn value_noise_value_x8(qx: f32x8, qz: f32x8) -> f32x8 {
     a + (b - a) * ux + (c - a) * uy + (a - b - c + d) * ux * uy
 }
 
+/// The octaves' lattice points of eight lanes: `q = F·p` for the first octave, then
+/// `q ← lacunarity · R · q` per octave (the scalar sums' order, no fused multiply-add), and
+/// each octave's amplitude.
+struct OctaveWalk {
+    qx: f32x8,
+    qz: f32x8,
+    m00: f32x8,
+    m10: f32x8,
+    m01: f32x8,
+    m11: f32x8,
+    amplitude: f32,
+    gain: f32,
+}
+
+impl OctaveWalk {
+    /// The first octave of `fbm` at the points `(xs[i], zs[i])`.
+    #[inline(always)]
+    fn new(fbm: &crate::noise::Fbm, xs: [f32; TERRAIN_LANES], zs: [f32; TERRAIN_LANES]) -> Self {
+        let freq = f32x8::splat(fbm.frequency);
+        let step = fbm.rotation * fbm.lacunarity;
+        OctaveWalk {
+            qx: f32x8::from(xs) * freq,
+            qz: f32x8::from(zs) * freq,
+            m00: f32x8::splat(step.x_axis.x),
+            m10: f32x8::splat(step.x_axis.y),
+            m01: f32x8::splat(step.y_axis.x),
+            m11: f32x8::splat(step.y_axis.y),
+            amplitude: fbm.amplitude,
+            gain: fbm.gain,
+        }
+    }
+
+    /// This octave's amplitude times its noise.
+    #[inline(always)]
+    fn term(&self) -> f32x8 {
+        f32x8::splat(self.amplitude) * value_noise_value_x8(self.qx, self.qz)
+    }
+
+    /// On to the next octave.
+    #[inline(always)]
+    fn advance(&mut self) {
+        self.amplitude *= self.gain;
+        let nx = self.m00 * self.qx + self.m01 * self.qz;
+        let nz = self.m10 * self.qx + self.m11 * self.qz;
+        self.qx = nx;
+        self.qz = nz;
+    }
+}
+
 /// What [`FbmTerrain::distance_bound_x8`] found for eight points.
 #[derive(Clone, Copy, Debug)]
 pub struct BoundX8 {
@@ -142,20 +191,14 @@ impl FbmTerrain {
         let base = self.base();
         let y = f32x8::from(ys) - f32x8::splat(base);
         let mut best = y - f32x8::splat(self.max_abs());
-        let freq = f32x8::splat(fbm.frequency);
-        let mut qx = f32x8::from(xs) * freq;
-        let mut qz = f32x8::from(zs) * freq;
-        let step = fbm.rotation * fbm.lacunarity;
-        let (m00, m10) = (f32x8::splat(step.x_axis.x), f32x8::splat(step.x_axis.y));
-        let (m01, m11) = (f32x8::splat(step.y_axis.x), f32x8::splat(step.y_axis.y));
-        let mut a = fbm.amplitude;
+        let mut walk = OctaveWalk::new(fbm, xs, zs);
         let mut h = f32x8::ZERO;
         // Lanes whose bound is settled (all ones).
         let mut done = f32x8::ZERO;
         let (tail, inv_slope) = self.prefix_constants();
         for k in 0..n {
             // A settled lane's `h` is no longer needed (it is not `full`).
-            h += f32x8::splat(a) * value_noise_value_x8(qx, qz);
+            h += walk.term();
             let gap = y - h;
             let cand = (gap - f32x8::splat(tail[k])) * f32x8::splat(inv_slope[k]);
             // Finite lanes (checked above): `fast_max` is the scalar `max`.
@@ -168,11 +211,7 @@ impl FbmTerrain {
                     break;
                 }
             }
-            a *= fbm.gain;
-            let nx = m00 * qx + m01 * qz;
-            let nz = m10 * qx + m11 * qz;
-            qx = nx;
-            qz = nz;
+            walk.advance();
         }
         let mask = done.move_mask();
         let height = f32x8::splat(base) + h;
@@ -225,21 +264,11 @@ impl FbmTerrain {
             }
         }
         let fbm = self.fbm();
-        let freq = f32x8::splat(fbm.frequency);
-        let mut qx = f32x8::from(xs) * freq;
-        let mut qz = f32x8::from(zs) * freq;
-        let step = fbm.rotation * fbm.lacunarity;
-        let (m00, m10) = (f32x8::splat(step.x_axis.x), f32x8::splat(step.x_axis.y));
-        let (m01, m11) = (f32x8::splat(step.y_axis.x), f32x8::splat(step.y_axis.y));
-        let mut a = fbm.amplitude;
+        let mut walk = OctaveWalk::new(fbm, xs, zs);
         let mut h = f32x8::ZERO;
         for _ in 0..fbm.octaves {
-            h += f32x8::splat(a) * value_noise_value_x8(qx, qz);
-            a *= fbm.gain;
-            let nx = m00 * qx + m01 * qz;
-            let nz = m10 * qx + m11 * qz;
-            qx = nx;
-            qz = nz;
+            h += walk.term();
+            walk.advance();
         }
         let height = (f32x8::splat(self.base()) + h).to_array();
         for i in 0..TERRAIN_LANES {
