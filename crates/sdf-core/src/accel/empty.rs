@@ -96,9 +96,11 @@ impl EmptySpace {
 
 /// [`march_x8_between`] over `start ..= end` of each lane's ray, skipping the pieces that
 /// `space` says are empty ([`EmptySpace::pieces_x8`]): each piece that may hold a surface is
-/// marched in turn (with the whole step budget) until one stops the ray; a ray that passes
-/// all of them is a [`Outcome::Miss`]. Steps and evaluations are the sums over the pieces.
-/// Each lane's result depends on its own ray only.
+/// marched in turn until one stops the ray; a ray that passes all of them is a
+/// [`Outcome::Miss`]. Steps and evaluations are the sums over the pieces, and the pieces
+/// share one budget of `settings.max_steps` steps per ray: a ray that has used it up is a
+/// [`Outcome::StepLimit`] where it stands, as in the plain loop. Each lane's result depends on
+/// its own ray only.
 #[allow(clippy::too_many_arguments)]
 #[must_use]
 pub fn march_x8_skipping<S: Sdf + ?Sized>(
@@ -115,19 +117,53 @@ pub fn march_x8_skipping<S: Sdf + ?Sized>(
     let mut results: [MarchResult; LANES] =
         std::array::from_fn(|i| MarchResult::stopped(Outcome::Miss, ends[i], 0, f32::MAX));
     let mut going = active & ((1 << LANES) - 1);
+    // Steps each lane has left of its one budget.
+    let mut left = [settings.max_steps; LANES];
     let mut packet_evals = 0;
     for (lo, hi) in space.pieces_x8(o, d, start, end) {
-        let marched = going & lo.cmp_lt(hi).move_mask() as u32;
+        let mut marched = going & lo.cmp_lt(hi).move_mask() as u32;
+        let los = lo.to_array();
+        for (i, r) in results.iter_mut().enumerate() {
+            if marched & (1 << i) != 0 && left[i] == 0 {
+                // Out of steps with a piece still to cross: it stops where it is.
+                *r = MarchResult::stopped(Outcome::StepLimit, los[i], r.steps, r.distance);
+                (marched, going) = (marched & !(1 << i), going & !(1 << i));
+            }
+        }
         if marched == 0 {
             continue;
         }
-        let piece = march_x8_between(sdf, o, d, lo, hi, marched, settings);
+        let budget = (0..LANES)
+            .filter(|i| marched & (1 << i) != 0)
+            .map(|i| left[i])
+            .max()
+            .unwrap_or(0);
+        let piece_settings = MarchSettings {
+            max_steps: budget,
+            ..*settings
+        };
+        let piece = march_x8_between(sdf, o, d, lo, hi, marched, &piece_settings);
         packet_evals += piece.packet_evals;
-        for (i, (r, p)) in results.iter_mut().zip(&piece.results).enumerate() {
+        let mut found = piece.results;
+        for i in 0..LANES {
+            if marched & (1 << i) != 0 && found[i].steps > left[i] {
+                // This lane went past its own budget in the shared march: march it again,
+                // alone, with what it has left (rare: a lane's answer depends on its ray only).
+                let alone = MarchSettings {
+                    max_steps: left[i],
+                    ..*settings
+                };
+                let again = march_x8_between(sdf, o, d, lo, hi, 1 << i, &alone);
+                packet_evals += again.packet_evals;
+                found[i] = again.results[i];
+            }
+        }
+        for (i, (r, p)) in results.iter_mut().zip(&found).enumerate() {
             if marched & (1 << i) == 0 {
                 continue;
             }
             let (steps, evals) = (r.steps + p.steps, r.evals + p.evals);
+            left[i] -= p.steps;
             *r = *p;
             r.steps = steps;
             r.evals = evals;

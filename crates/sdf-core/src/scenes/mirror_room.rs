@@ -361,4 +361,50 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn skipping_pieces_share_one_step_budget() {
+        use crate::accel::{march_x8_skipping, sample_points};
+        use crate::march::Outcome;
+        use crate::packet::{Vec3x8, F8};
+        let room = MirrorRoom::default();
+        let space = room.empty_middle();
+        let inner = Aabb::new(-MirrorRoom::HALF * 0.9, MirrorRoom::HALF * 0.9);
+        let mut point = sample_points(inner, 0x2545_f491);
+        let generous = MarchSettings {
+            max_steps: 4096,
+            ..MirrorRoom::scene(0.0, 1).march
+        };
+        let mut limited = 0;
+        for _ in 0..300 {
+            let o: [Vec3; 8] = std::array::from_fn(|_| point());
+            let d: [Vec3; 8] =
+                std::array::from_fn(|i| (point() - o[i] + Vec3::splat(1e-3)).normalize());
+            let (o, d) = (Vec3x8::from_lanes(&o), Vec3x8::from_lanes(&d));
+            let (start, end) = (F8::splat(0.01), F8::splat(60.0));
+            let free = march_x8_skipping(&room, &space, o, d, start, end, 0xff, &generous);
+            for budget in [3, 8, 20, 45] {
+                let settings = MarchSettings {
+                    max_steps: budget,
+                    ..generous
+                };
+                let got = march_x8_skipping(&room, &space, o, d, start, end, 0xff, &settings);
+                for (i, (g, f)) in got.results.iter().zip(&free.results).enumerate() {
+                    assert!(g.steps <= budget, "lane {i}: {} steps of {budget}", g.steps);
+                    if f.steps <= budget {
+                        assert_eq!(g, f, "lane {i} within the budget {budget}");
+                    } else {
+                        assert_eq!(
+                            (g.outcome, g.steps),
+                            (Outcome::StepLimit, budget),
+                            "lane {i} past the budget {budget}"
+                        );
+                        limited += 1;
+                    }
+                }
+            }
+        }
+        // The budget did bind (the test can fail), across pieces as well as within one.
+        assert!(limited > 100, "{limited}");
+    }
 }
