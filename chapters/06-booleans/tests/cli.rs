@@ -53,3 +53,20 @@ fn bad_flags_are_clear_errors() {
         ],
     );
 }
+
+#[test]
+fn textbook_flag_marches_the_plain_loop() {
+    let fast = small(&[]);
+    let plain = small(&["--textbook"]);
+    assert_eq!(
+        counter(&fast, "primary_rays"),
+        counter(&plain, "primary_rays")
+    );
+    // The plain loop walks every grazing floor ray and the whole scene at each step.
+    let (f, p) = (
+        fast["steps_mean"].as_f64().unwrap(),
+        plain["steps_mean"].as_f64().unwrap(),
+    );
+    assert!(p > 5.0 * f, "textbook {p} steps/px against {f}");
+    assert!(counter(&plain, "sdf_evals") > 2 * counter(&fast, "sdf_evals"));
+}

@@ -48,6 +48,11 @@ pub struct CommonArgs {
     /// Render threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub threads: Option<u16>,
+
+    /// March the slides' way: ray by ray through the whole scene, every fast path off
+    /// (packets, layouts, skipped space). Slower; the counters are the plain loop's.
+    #[arg(long)]
+    pub textbook: bool,
 }
 
 impl CommonArgs {
@@ -81,6 +86,7 @@ impl Default for CommonArgs {
             heat: false,
             paused: false,
             threads: None,
+            textbook: false,
         }
     }
 }

@@ -104,6 +104,7 @@ pub fn run<C: Chapter>(mut chapter: C, args: &CommonArgs) -> ExitCode {
 
 fn run_inner<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), String> {
     args.validate()?;
+    sdf_core::accel::set_textbook(args.textbook);
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(usize::from(n))
