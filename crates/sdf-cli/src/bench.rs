@@ -56,6 +56,10 @@ pub struct BenchArgs {
     /// speedup column.
     #[arg(long)]
     no_textbook: bool,
+    /// Chapter flags after `--`, given to every named chapter as if on its command line
+    /// (`sdf bench ch12-clouds -- --step 0.5`): what a knob of the chapter costs.
+    #[arg(last = true, value_name = "CHAPTER FLAGS")]
+    chapter_flags: Vec<String>,
 }
 
 /// One row of the table.
@@ -92,6 +96,8 @@ pub struct BenchRow {
     pub textbook_ms: Option<f64>,
     /// `textbook_ms / ms_median`.
     pub speedup: Option<f64>,
+    /// The chapter flags the row was measured with (empty: the chapter's defaults).
+    pub flags: Vec<String>,
 }
 
 /// Run `sdf bench`.
@@ -148,9 +154,11 @@ fn size_flags(args: &BenchArgs) -> [String; 4] {
 fn bench_named(name: &str, args: &BenchArgs) -> Result<BenchRow, String> {
     let mut argv = vec![name.to_string()];
     argv.extend(size_flags(args));
+    argv.extend(args.chapter_flags.iter().cloned());
     macro_rules! chapter {
         ($krate:ident, $ty:ident) => {{
-            let a = $krate::Args::try_parse_from(&argv).map_err(|e| e.to_string())?;
+            let a = $krate::Args::try_parse_from(&argv)
+                .map_err(|e| format!("{name}: {}", e.to_string().trim_end()))?;
             measure(name, $krate::$ty::new(&a)?, args)
         }};
     }
@@ -225,6 +233,7 @@ fn measure<C: Chapter>(name: &str, mut chapter: C, args: &BenchArgs) -> BenchRow
         frames: args.frames,
         textbook_ms,
         speedup: textbook_ms.map(|t| t / median),
+        flags: args.chapter_flags.clone(),
     }
 }
 
@@ -266,6 +275,9 @@ fn print_table(rows: &[BenchRow]) {
             "{}x{}, {} threads, median of {} frames after one warm-up; textbook = every fast path off (ray by ray, whole scene), frames interleaved",
             r.width, r.height, r.threads, r.frames
         );
+        if !r.flags.is_empty() {
+            println!("chapter flags: {}", r.flags.join(" "));
+        }
     }
 }
 
@@ -287,6 +299,45 @@ mod tests {
             assert!(speedup > 0.0 && speedup.is_finite(), "{row:?}");
         }
         assert!(bench_named("ch99", &args).is_err());
+    }
+
+    #[test]
+    fn chapter_flags_reach_the_chapter_and_bad_ones_are_named() {
+        let base = [
+            "--frames",
+            "1",
+            "--width",
+            "32",
+            "--height",
+            "18",
+            "--no-textbook",
+        ];
+        let plain = BenchArgs::parse_from_for_test(&base);
+        let flagged =
+            BenchArgs::parse_from_for_test(&[&base[..], &["--", "--dof-samples", "2"]].concat());
+        let (a, b) = (
+            bench_named("ch11-camera-effects", &plain).unwrap(),
+            bench_named("ch11-camera-effects", &flagged).unwrap(),
+        );
+        assert_eq!(b.flags, ["--dof-samples", "2"]);
+        // Two lens rays per pixel instead of six: fewer evaluations.
+        assert!(
+            b.evals_per_px < a.evals_per_px,
+            "{} {}",
+            b.evals_per_px,
+            a.evals_per_px
+        );
+        let bad =
+            BenchArgs::parse_from_for_test(&[&base[..], &["--", "--dof-samples", "x"]].concat());
+        let e = bench_named("ch11-camera-effects", &bad).unwrap_err();
+        assert!(
+            e.starts_with("ch11-camera-effects: ") && e.contains("--dof-samples"),
+            "{e}"
+        );
+        let unknown = BenchArgs::parse_from_for_test(&[&base[..], &["--", "--step", "1"]].concat());
+        assert!(bench_named("ch02-3d", &unknown)
+            .unwrap_err()
+            .contains("--step"));
     }
 
     impl BenchArgs {
