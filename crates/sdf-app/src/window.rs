@@ -213,6 +213,9 @@ pub fn run_window<C: Chapter>(chapter: &mut C, args: &CommonArgs) -> Result<(), 
             if heat {
                 title.push_str(" | heat map");
             }
+            if sdf_core::accel::textbook() {
+                title.push_str(" | --textbook: fast paths off");
+            }
             if paused {
                 title.push_str(" | paused");
             }
