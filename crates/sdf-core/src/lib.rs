@@ -50,6 +50,7 @@ pub mod noise;
 pub mod normals;
 pub mod occlusion;
 pub mod operators;
+pub mod operators_x8;
 pub mod packet;
 pub mod post;
 pub mod primitives;

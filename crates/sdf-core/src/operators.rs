@@ -144,7 +144,7 @@ impl BoolOp {
 
 /// Whether `k` asks for a blend at all (positive and finite); otherwise operators are sharp.
 #[inline]
-fn smooth_k(k: f32) -> bool {
+pub(crate) fn smooth_k(k: f32) -> bool {
     k > 0.0 && k.is_finite()
 }
 

@@ -16,6 +16,9 @@ use crate::normals::NormalMethod;
 use crate::operators::{
     op_smooth_intersect_with, op_smooth_subtract_with, op_smooth_union_with, BoolOp, SmoothKind,
 };
+use crate::operators_x8::{
+    op_smooth_intersect_with_x8, op_smooth_subtract_with_x8, op_smooth_union_with_x8,
+};
 use crate::packet::{sd_box_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, Vec3x8, F8};
 use crate::primitives::{sd_box, sd_plane, sd_round_box, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
@@ -363,16 +366,10 @@ impl Sdf for BooleansScene {
 
     const SIMD: bool = true;
 
-    /// With sharp operators (the default) the whole field in SIMD lanes, bit-equal to
-    /// `distance`; with a smooth kind lane by lane (the smooth minima have no packet form).
+    /// The whole field in SIMD lanes, bit-equal to `distance`, sharp or smooth (the smooth
+    /// operators of [`crate::operators_x8`]).
     #[inline]
     fn distance_x8(&self, p: Vec3x8) -> F8 {
-        if self.k() > 0.0 && self.k().is_finite() {
-            let lanes = p.to_lanes();
-            return F8::from(std::array::from_fn::<f32, 8, _>(|i| {
-                self.distance(lanes[i])
-            }));
-        }
         let (floor, objects, _) = self.objects_x8(p);
         let mut d = floor
             .fast_min(objects[0])
@@ -384,15 +381,10 @@ impl Sdf for BooleansScene {
         d
     }
 
-    /// `sample`'s material in SIMD lanes (sharp operators; smooth kinds lane by lane): the
-    /// same chain of unions over the same distances as [`Sdf::distance_x8`], a later shape
-    /// winning only where it is strictly nearer.
+    /// `sample`'s material in SIMD lanes: the same chain of unions over the same distances
+    /// as [`Sdf::distance_x8`], a later shape winning only where it is strictly nearer.
     #[inline]
     fn material_x8(&self, p: Vec3x8) -> [MaterialId; 8] {
-        if self.k() > 0.0 && self.k().is_finite() {
-            let lanes = p.to_lanes();
-            return std::array::from_fn(|i| self.sample(lanes[i]).material);
-        }
         let (floor, objects, pair_ids) = self.objects_x8(p);
         let mut d = floor;
         let mut id = F8::splat(f32::from(Self::FLOOR));
@@ -469,11 +461,14 @@ mod layout_tests {
     #[test]
     fn packet_distance_equals_scalar_for_every_operator() {
         let region = Aabb::new(Vec3::new(-4.5, -0.5, -2.0), Vec3::new(4.5, 4.5, 4.0));
-        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
-            for smooth in [None, Some(SmoothKind::Quadratic)] {
-                let scene = BooleansScene::new(op, smooth, 0.3);
-                let mismatch = crate::packet::lane_mismatch(&scene, region, 3000);
-                assert_eq!(mismatch, None, "{op:?} {smooth:?}");
+        let smooth = std::iter::once(None).chain(SmoothKind::ALL.map(Some));
+        for smooth in smooth {
+            for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+                for k in [0.3, 2.0] {
+                    let scene = BooleansScene::new(op, smooth, k);
+                    let mismatch = crate::packet::lane_mismatch(&scene, region, 3000);
+                    assert_eq!(mismatch, None, "{op:?} {smooth:?} {k}");
+                }
             }
         }
     }
@@ -548,38 +543,42 @@ impl BooleansScene {
     #[inline]
     fn objects_x8(&self, p: Vec3x8) -> (F8, [F8; 6], [F8; 3]) {
         let margin = F8::splat(Self::BOUNDING_MARGIN);
+        let (kind, k) = (self.kind(), self.k());
+        let union = |a: F8, b: F8| op_smooth_union_with_x8(kind, a, b, k);
+        let subtract = |keep: F8, remove: F8| op_smooth_subtract_with_x8(kind, keep, remove, k);
+        // `sample` divides every object's distance by the combinations' Lipschitz bound
+        // (1 for the sharp operators and iq's smooth minima: then nothing is divided).
+        let l = self.lipschitz();
+        let scaled = |d: F8| if l == 1.0 { d } else { d / F8::splat(l) };
         // `object`: the bounding shape's distance far away, the object's own near it.
-        let object = |bound: F8, exact: F8| bound.cmp_gt(margin).blend(bound, exact);
+        let object = |bound: F8, exact: F8| scaled(bound.cmp_gt(margin).blend(bound, exact));
         let cross = |q: Vec3x8, w: f32, len: f32| {
             let x = sd_box_x8(q, Vec3::new(len, w, w));
             let y = sd_box_x8(q, Vec3::new(w, len, w));
             let z = sd_box_x8(q, Vec3::new(w, w, len));
-            x.fast_min(y).fast_min(z)
+            union(union(x, y), z)
         };
         let frame = {
             let q = p - Self::FRAME_CENTRE;
             let bound = sd_box_x8(q, Vec3::splat(Self::FRAME_HALF));
-            object_x8(bound, margin, || {
+            scaled(object_x8(bound, margin, || {
                 let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
-                let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
-                cube.fast_max(-bars)
-            })
+                subtract(cube, cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF))
+            }))
         };
         let cube = {
             let q = p - Self::CUBE_CENTRE;
             let cube = sd_box_x8(q, Vec3::splat(Self::CUBE_HALF));
-            object_x8(cube, margin, || {
-                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
-                cube.fast_max(-bars)
-            })
+            scaled(object_x8(cube, margin, || {
+                subtract(cube, cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF))
+            }))
         };
         let sphere = {
             let q = p - Self::SPHERE_CENTRE;
             let sphere = sd_sphere_x8(q, Self::SPHERE_RADIUS);
-            object_x8(sphere, margin, || {
-                let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
-                sphere.fast_max(-bars)
-            })
+            scaled(object_x8(sphere, margin, || {
+                subtract(sphere, cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS))
+            }))
         };
         let mut pairs = [F8::ZERO; 3];
         let mut pair_ids = [F8::ZERO; 3];
@@ -593,9 +592,13 @@ impl BooleansScene {
             let a = sd_sphere_x8(q + off, Self::PAIR_RADIUS);
             let b = sd_sphere_x8(q - off, Self::PAIR_RADIUS);
             let (bound, exact, first) = match self.op {
-                BoolOp::Union => (a.fast_min(b) - F8::ZERO, a.fast_min(b), a.cmp_le(b)),
-                BoolOp::Subtract => (a, a.fast_max(-b), a.cmp_ge(-b)),
-                BoolOp::Intersect => (a.fast_max(b), a.fast_max(b), a.cmp_ge(b)),
+                BoolOp::Union => (a.fast_min(b) - F8::splat(0.5 * k), union(a, b), a.cmp_le(b)),
+                BoolOp::Subtract => (a, subtract(a, b), a.cmp_ge(-b)),
+                BoolOp::Intersect => (
+                    a.fast_max(b),
+                    op_smooth_intersect_with_x8(kind, a, b, k),
+                    a.cmp_ge(b),
+                ),
             };
             pairs[i] = object(bound, exact);
             // Far from the pair `sample` names it A; near it, the operand `pair` picks.
