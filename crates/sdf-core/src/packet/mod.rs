@@ -24,7 +24,8 @@ pub use domain::{
 pub use march::{march_x8, march_x8_between, MarchX8};
 pub use normals::{gradient_x8, normal_x8};
 pub use primitives::{
-    sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_torus_x8,
+    sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_spheres_x8,
+    sd_torus_x8,
 };
 pub use shadows::{hard_shadows_x8, soft_shadows_x8, ShadowQuery};
 pub use vec::{round_x8, Vec3x8, F8, LANES};

@@ -20,6 +20,22 @@ pub fn sd_sphere_x8(p: Vec3x8, r: f32) -> F8 {
     p.length() - F8::splat(r)
 }
 
+/// The union (`min`) of [`sd_sphere_x8`] over balls of one radius `r` at `centres`, bit for
+/// bit, with one square root: `sqrt(x) - r` is a monotone function of `x` (both operations
+/// are correctly rounded, so never decreasing), and a monotone function commutes with `min`,
+/// so the nearest ball's distance is that of the smallest squared length (exact: each ball
+/// is). For finite input, as the primitives are.
+#[inline]
+#[must_use]
+pub fn sd_spheres_x8(p: Vec3x8, centres: &[Vec3], r: f32) -> F8 {
+    let mut squared = F8::splat(f32::INFINITY);
+    for &c in centres {
+        let q = p - c;
+        squared = squared.fast_min(q.dot(q));
+    }
+    squared.sqrt() - F8::splat(r)
+}
+
 /// Lane-wise [`crate::primitives::sd_box`] (exact).
 #[inline]
 #[must_use]
@@ -75,6 +91,32 @@ mod tests {
         Ok(())
     }
 
+    #[test]
+    fn one_root_for_many_balls_keeps_ties_and_near_ties() {
+        // Points equally far from two balls, and a hair nearer to either: squared lengths
+        // that differ in the last bits while their roots round to the same distance.
+        let c = [Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)];
+        let p: [Vec3; 8] = std::array::from_fn(|i| {
+            Vec3::new(
+                (i as f32 - 3.5) * 1e-7,
+                0.3 + i as f32,
+                2.0 - 0.1 * i as f32,
+            )
+        });
+        let got = sd_spheres_x8(Vec3x8::from_lanes(&p), &c, 0.25).to_array();
+        for (i, q) in p.iter().enumerate() {
+            let want = sd_sphere(*q - c[0], 0.25).min(sd_sphere(*q - c[1], 0.25));
+            assert_eq!(got[i].to_bits(), want.to_bits(), "lane {i}");
+        }
+        // One ball: the primitive itself.
+        let one = sd_spheres_x8(Vec3x8::from_lanes(&p), &c[..1], 0.25);
+        let want = sd_sphere_x8(Vec3x8::from_lanes(&p) - c[0], 0.25);
+        assert_eq!(
+            one.to_array().map(f32::to_bits),
+            want.to_array().map(f32::to_bits)
+        );
+    }
+
     proptest! {
         #[test]
         fn every_lane_equals_the_scalar_primitive(seed in prop::array::uniform24(-4.0f32..4.0)) {
@@ -84,6 +126,9 @@ mod tests {
             same(sd_plane_x8(v, 0.3), |q| sd_plane(q, 0.3), &p)?;
             same(sd_sphere_x8(v, 1.2), |q| sd_sphere(q, 1.2), &p)?;
             same(sd_box_x8(v, b), |q| sd_box(q, b), &p)?;
+            let c = [Vec3::new(0.5, -1.0, 2.0), Vec3::ZERO, Vec3::new(-2.5, 1.5, 0.25)];
+            let union = |q: Vec3| c.iter().fold(f32::MAX, |d, c| d.min(sd_sphere(q - *c, 0.7)));
+            same(sd_spheres_x8(v, &c, 0.7), union, &p)?;
             same(sd_round_box_x8(v, b, 0.2), |q| sd_round_box(q, b, 0.2), &p)?;
             same(sd_torus_x8(v, 1.0, 0.3), |q| sd_torus(q, 1.0, 0.3), &p)?;
             same(sd_capped_cylinder_x8(v, 0.45, 1.4), |q| sd_capped_cylinder(q, 0.45, 1.4), &p)?;

@@ -3,14 +3,15 @@
 //! "bulbs" whose broad highlight (linear radiance up to ~7) blooms.
 
 use glam::Vec3;
+use wide::CmpLt;
 
-use crate::accel::{Aabb, Layout};
+use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
 use crate::bloom::Bloom;
 use crate::camera::{Camera, OrbitCamera};
 use crate::camera_effects::DepthOfField;
 use crate::march::MarchSettings;
 use crate::normals::NormalMethod;
-use crate::packet::{sd_plane_x8, sd_sphere_x8, Vec3x8, F8};
+use crate::packet::{sd_plane_x8, sd_sphere_x8, sd_spheres_x8, Vec3x8, F8, LANES};
 use crate::primitives::{sd_plane, sd_sphere};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
@@ -42,6 +43,36 @@ impl CameraEffectsScene {
         Vec3::new(0.9, 0.14, 1.0),
         Vec3::new(-0.6, 0.14, 6.0),
     ];
+    /// Every ball in `sample`'s order: centre, radius, material id.
+    pub const BALLS: [(Vec3, f32, MaterialId); 8] = {
+        let (s, b) = (Self::SPHERES, Self::BULBS);
+        let (r, q, bulb) = (Self::RADIUS, Self::BULB_RADIUS, Self::BULB);
+        [
+            (s[0], r, 2),
+            (s[1], r, 3),
+            (s[2], r, 4),
+            (s[3], r, 5),
+            (s[4], r, 6),
+            (b[0], q, bulb),
+            (b[1], q, bulb),
+            (b[2], q, bulb),
+        ]
+    };
+    /// A box around each sphere, then each bulb (the ball's own box grown by 0.01): within
+    /// them lies every surface but the floor.
+    pub const PARTS: [Aabb; 8] = {
+        let b = Self::BALLS;
+        [
+            ball_box(b[0].0, b[0].1),
+            ball_box(b[1].0, b[1].1),
+            ball_box(b[2].0, b[2].1),
+            ball_box(b[3].0, b[3].1),
+            ball_box(b[4].0, b[4].1),
+            ball_box(b[5].0, b[5].1),
+            ball_box(b[6].0, b[6].1),
+            ball_box(b[7].0, b[7].1),
+        ]
+    };
     /// The eye of the default view.
     pub const EYE: Vec3 = Vec3::new(0.0, 1.3, -4.5);
     /// The point looked at.
@@ -124,6 +155,15 @@ impl CameraEffectsScene {
     }
 }
 
+/// The box of the ball at `c` with radius `r`, grown by 0.01.
+const fn ball_box(c: Vec3, r: f32) -> Aabb {
+    let r = r + 0.01;
+    Aabb::new(
+        Vec3::new(c.x - r, c.y - r, c.z - r),
+        Vec3::new(c.x + r, c.y + r, c.z + r),
+    )
+}
+
 impl Sdf for CameraEffectsScene {
     #[inline]
     fn distance(&self, p: Vec3) -> f32 {
@@ -147,16 +187,36 @@ impl Sdf for CameraEffectsScene {
 
     const SIMD: bool = true;
 
+    /// `distance`'s union with the balls of each radius as one [`sd_spheres_x8`] (one square
+    /// root for the five spheres, one for the three bulbs): the same minimum bit for bit.
     #[inline]
     fn distance_x8(&self, p: Vec3x8) -> F8 {
+        let spheres = sd_spheres_x8(p, &Self::SPHERES, Self::RADIUS);
+        let bulbs = sd_spheres_x8(p, &Self::BULBS, Self::BULB_RADIUS);
+        sd_plane_x8(p, 0.0).fast_min(spheres).fast_min(bulbs)
+    }
+
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; LANES] {
+        // `sample`'s chain of unions: a later ball wins only where it is strictly nearer.
         let mut d = sd_plane_x8(p, 0.0);
-        for c in Self::SPHERES {
-            d = d.fast_min(sd_sphere_x8(p - c, Self::RADIUS));
+        let mut id = F8::splat(f32::from(Self::FLOOR));
+        for (c, r, which) in Self::BALLS {
+            let dist = sd_sphere_x8(p - c, r);
+            let nearer = dist.cmp_lt(d);
+            d = nearer.blend(dist, d);
+            id = nearer.blend(F8::splat(f32::from(which)), id);
         }
-        for c in Self::BULBS {
-            d = d.fast_min(sd_sphere_x8(p - c, Self::BULB_RADIUS));
-        }
-        d
+        id.to_array().map(|x| x as MaterialId)
+    }
+
+    /// Within `radius` of `p` the floor is at most `p.y + radius` away and every ball at least
+    /// its box's distance minus `radius` (the balls are exact): where the second is larger
+    /// (with a margin for rounding), `min` picks the floor's distance bit for bit.
+    #[inline]
+    fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
+        let alone = floor_nearer_than_parts_x8(&Self::PARTS, 0.0, p, radius);
+        (alone, Self::FLOOR)
     }
 
     /// The floor `y = 0` and the box around the spheres and bulbs.
@@ -180,7 +240,7 @@ impl Sdf for CameraEffectsScene {
 #[cfg(test)]
 mod packet_tests {
     use super::*;
-    use crate::accel::{layout_violation, Aabb};
+    use crate::accel::{floor_alone_violation, layout_violation, parts_violation, Aabb};
     use crate::packet::lane_mismatch;
 
     #[test]
@@ -193,5 +253,32 @@ mod packet_tests {
             None
         );
         assert_eq!(lane_mismatch(&scene, region, 3000), None);
+    }
+
+    #[test]
+    fn every_ball_lies_in_its_part() {
+        let scene = CameraEffectsScene;
+        let region = Aabb::new(Vec3::new(-8.0, -1.0, -6.0), Vec3::new(8.0, 8.0, 12.0));
+        let parts = &CameraEffectsScene::PARTS;
+        assert_eq!(
+            parts_violation(&scene, Some(0.0), parts, region, 200_000, 1.0),
+            None
+        );
+        // The check is real: without the last bulb's box it is caught.
+        assert!(parts_violation(&scene, Some(0.0), &parts[..7], region, 200_000, 1.0).is_some());
+    }
+
+    #[test]
+    fn floor_alone_is_the_floor_bit_for_bit() {
+        // All over the scene, and on and just above the floor (where shadow rays start).
+        let everywhere = Aabb::new(Vec3::new(-6.0, -0.5, -5.0), Vec3::new(6.0, 3.0, 12.0));
+        let low = Aabb::new(Vec3::new(-4.0, 0.0, -3.0), Vec3::new(5.0, 0.05, 10.0));
+        for (region, radius) in [(everywhere, 0.0), (low, 0.0), (low, 0.02)] {
+            let (bad, claimed) =
+                floor_alone_violation(&CameraEffectsScene, 0.0, region, 3000, radius);
+            assert_eq!(bad, None);
+            // Between and around the balls the low slab is floor; next to them it is not.
+            assert!(claimed > 2000 && claimed < 24_000, "{claimed}");
+        }
     }
 }
