@@ -96,6 +96,20 @@ pub trait Sdf: Sync {
         std::array::from_fn(|i| self.sample(lanes[i]).material)
     }
 
+    /// The height `h` of a floor plane the packet field splits off, or `None` (the default):
+    /// with `Some(h)`, [`Sdf::distance_x8`] must be `sd_plane_x8(p, h).fast_min(objects_x8(p))`
+    /// bit for bit and [`Sdf::objects_x8`] 1-Lipschitz (exact distances are). The packet march
+    /// then evaluates only the plane while every live lane's objects are certainly farther
+    /// (`packet::march_x8_between`): the same distances, fewer evaluated.
+    const SPLIT_FLOOR: Option<f32> = None;
+
+    /// The packet field without the floor [`Sdf::SPLIT_FLOOR`] splits off (the default: the
+    /// whole field, for scenes that split none).
+    #[inline]
+    fn objects_x8(&self, p: Vec3x8) -> F8 {
+        self.distance_x8(p)
+    }
+
     /// Whether [`Sdf::distance_x8`] is a real SIMD evaluation. Renderers march packets of
     /// eight rays only then; otherwise they march ray by ray (a lane-by-lane fallback would
     /// also evaluate the lanes that have already stopped).

@@ -1,7 +1,8 @@
 //! The sphere-tracing loop over eight rays at once.
 
-use wide::{CmpEq, CmpLe, CmpLt, CmpNe};
+use wide::{CmpEq, CmpGt, CmpLe, CmpLt, CmpNe};
 
+use super::primitives::sd_plane_x8;
 use super::vec::{Vec3x8, F8, LANES};
 use crate::march::{finite, settle, MarchResult, MarchSettings, Outcome};
 use crate::sdf::Sdf;
@@ -78,12 +79,16 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
     // `live` as a blend mask, rebuilt only on the steps where a lane stops.
     let mut live_mask = lane_mask(live);
     let mut packet_evals = 0;
+    let mut split = SplitFloor::new(dir);
     for step in 1..=settings.max_steps {
         if live == 0 {
             break;
         }
         let p = origin + dir * t;
-        let d = sdf.distance_x8(p);
+        let d = match S::SPLIT_FLOOR {
+            None => sdf.distance_x8(p),
+            Some(h) => split.distance(sdf, p, h, live_mask),
+        };
         packet_evals += 1;
         let threshold = eps.fast_max(rel * t);
         let next = t + d * factor;
@@ -118,7 +123,11 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
             live_mask = lane_mask(live);
         }
         last = finite_d;
-        t = live_mask.blend(next, t);
+        let moved = live_mask.blend(next, t);
+        if S::SPLIT_FLOOR.is_some() {
+            split.advance(moved - t);
+        }
+        t = moved;
     }
     if live != 0 {
         let (ta, la) = (t.to_array(), last.to_array());
@@ -131,6 +140,53 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
     MarchX8 {
         results,
         packet_evals,
+    }
+}
+
+/// The march's knowledge of a [`Sdf::SPLIT_FLOOR`] scene's objects: per lane a lower bound
+/// on what `objects_x8` gives at the current point. The objects are 1-Lipschitz, so a step of
+/// `Δt` along a direction of length `|dir|` lowers their distance by at most `Δt·|dir|`; the
+/// bound is lowered by that with a margin for the rounding of the points and of the field
+/// (a few ulps of values below 10⁴, against `1e-3` per step and `0.1 %` of the step).
+/// While the bound exceeds the plane's distance in every live lane, `min(plane, objects)` is
+/// the plane's distance bit for bit and the objects need not be evaluated.
+struct SplitFloor {
+    /// A lower bound on the objects' distance at the current point, per lane.
+    objects: F8,
+    /// `|dir|` per lane, with the margin factor.
+    reach: F8,
+}
+
+impl SplitFloor {
+    /// No bound yet (the first step evaluates the objects).
+    #[inline]
+    fn new(dir: Vec3x8) -> SplitFloor {
+        SplitFloor {
+            objects: F8::splat(-f32::MAX),
+            reach: dir.length() * F8::splat(1.001),
+        }
+    }
+
+    /// The scene's distance at `p`: the plane alone where the bound allows it in every lane
+    /// of `live` (a blend mask), else the plane and the objects (which renew the bound).
+    #[inline]
+    fn distance<S: Sdf + ?Sized>(&mut self, sdf: &S, p: Vec3x8, h: f32, live: F8) -> F8 {
+        let plane = sd_plane_x8(p, h);
+        let certain = self.objects.cmp_gt(plane) | !live;
+        if certain.all() {
+            return plane;
+        }
+        let objects = sdf.objects_x8(p);
+        self.objects = objects;
+        plane.fast_min(objects)
+    }
+
+    /// The lanes moved by `dt` along their rays.
+    #[inline]
+    fn advance(&mut self, dt: F8) {
+        let drop = dt.abs() * self.reach + F8::splat(1e-3);
+        // (A NaN bound compares false: the next step evaluates the objects.)
+        self.objects -= drop;
     }
 }
 
@@ -159,6 +215,49 @@ mod tests {
         }
     }
 
+    /// [`Scene`] with its floor split off, counting the objects' evaluations.
+    #[derive(Default)]
+    struct Split(std::sync::atomic::AtomicU32);
+    impl Sdf for Split {
+        fn distance(&self, p: Vec3) -> f32 {
+            Scene.distance(p)
+        }
+        const SIMD: bool = true;
+        fn distance_x8(&self, p: Vec3x8) -> F8 {
+            Scene.distance_x8(p)
+        }
+        const SPLIT_FLOOR: Option<f32> = Some(0.0);
+        fn objects_x8(&self, p: Vec3x8) -> F8 {
+            self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let s = super::super::sd_sphere_x8(p - Vec3::new(0.0, 1.0, 3.0), 1.0);
+            s.fast_min(super::super::sd_box_x8(
+                p - Vec3::new(2.0, 0.5, 2.0),
+                Vec3::splat(0.5),
+            ))
+        }
+    }
+
+    #[test]
+    fn a_split_floor_skips_the_objects_far_from_them() {
+        // Grazing rays over the floor, away from the sphere and the box.
+        let origin = Vec3::new(-6.0, 0.6, -2.0);
+        let dirs: [Vec3; 8] =
+            std::array::from_fn(|i| Vec3::new(-0.1 * i as f32, -0.12, 1.0).normalize());
+        let settings = MarchSettings::default();
+        let split = Split::default();
+        let o = Vec3x8::splat(origin);
+        let packet = march_x8(&split, o, Vec3x8::from_lanes(&dirs), 0xff, &settings);
+        let whole = march_x8(&Scene, o, Vec3x8::from_lanes(&dirs), 0xff, &settings);
+        assert_eq!(packet, whole);
+        let objects = split.0.load(std::sync::atomic::Ordering::Relaxed);
+        assert!(packet.results.iter().all(|r| r.outcome == Outcome::Hit));
+        assert!(
+            objects * 4 < packet.packet_evals,
+            "{objects} of {}",
+            packet.packet_evals
+        );
+    }
+
     proptest! {
         #[test]
         fn every_lane_equals_the_scalar_march(
@@ -179,13 +278,11 @@ mod tests {
                 max_distance: 40.0,
                 ..MarchSettings::default()
             };
-            let packet = march_x8(
-                &Scene,
-                Vec3x8::splat(origin),
-                Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir)),
-                active,
-                &settings,
-            );
+            let dirs = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
+            let o = Vec3x8::splat(origin);
+            let packet = march_x8(&Scene, o, dirs, active, &settings);
+            // The split floor marches the same, bit for bit.
+            prop_assert_eq!(march_x8(&Split::default(), o, dirs, active, &settings), packet);
             for (i, ray) in rays.iter().enumerate() {
                 if active & (1 << i) == 0 {
                     prop_assert_eq!(packet.results[i].steps, 0);

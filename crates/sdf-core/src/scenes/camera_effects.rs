@@ -187,13 +187,21 @@ impl Sdf for CameraEffectsScene {
 
     const SIMD: bool = true;
 
-    /// `distance`'s union with the balls of each radius as one [`sd_spheres_x8`] (one square
-    /// root for the five spheres, one for the three bulbs): the same minimum bit for bit.
+    /// `distance`'s union: the floor and [`Sdf::objects_x8`] (bit for bit: `min` is
+    /// associative).
     #[inline]
     fn distance_x8(&self, p: Vec3x8) -> F8 {
+        sd_plane_x8(p, 0.0).fast_min(self.objects_x8(p))
+    }
+
+    const SPLIT_FLOOR: Option<f32> = Some(0.0);
+
+    /// The balls of each radius as one [`sd_spheres_x8`] (one square root for the five
+    /// spheres, one for the three bulbs): the same minimum bit for bit; exact.
+    #[inline]
+    fn objects_x8(&self, p: Vec3x8) -> F8 {
         let spheres = sd_spheres_x8(p, &Self::SPHERES, Self::RADIUS);
-        let bulbs = sd_spheres_x8(p, &Self::BULBS, Self::BULB_RADIUS);
-        sd_plane_x8(p, 0.0).fast_min(spheres).fast_min(bulbs)
+        spheres.fast_min(sd_spheres_x8(p, &Self::BULBS, Self::BULB_RADIUS))
     }
 
     #[inline]
