@@ -3,10 +3,11 @@
 //! and every effect that is off does no work.
 
 use ch11_camera_effects::{render_effects, HdrBuffers};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
+use sdf_app::frame::pack;
 use sdf_app::{render_scene, Counters, Frame};
 use sdf_core::bloom::Bloom;
-use sdf_core::camera_effects::DepthOfField;
+use sdf_core::camera_effects::{lens_ray, DepthOfField};
 use sdf_core::scene::Scene;
 use sdf_core::scenes::CameraEffectsScene;
 use sdf_core::Camera;
@@ -199,4 +200,42 @@ fn no_effect_means_no_effect_work_and_heat_maps_work() {
         heat.dof_samples,
         u64::from(CameraEffectsScene::DOF.samples - 1) * u64::from(W * H)
     );
+}
+
+#[test]
+fn marching_the_balls_boxes_only_equals_the_converged_plain_loop() {
+    // The layout's parts (a box per ball or pair) against the whole ray marched with steps
+    // enough to converge: the pinhole frame, and lens rays 0, 3 and 5 of every pixel (one
+    // frame each; the depth-of-field frame is their mean).
+    use sdf_core::render::SceneShader;
+    use sdf_tests::golden::{assert_frames_within, Tolerance};
+    let scene = CameraEffectsScene::scene(None, None);
+    let mut converged = scene.clone();
+    converged.march.max_steps = 4096;
+    let fast = SceneShader::new(&scene);
+    let plain = SceneShader::new(&converged).with_march_less(false);
+    let (fast_img, fc) = sdf_tests::render::render_packets(&fast, W, H);
+    let (plain_img, pc) = sdf_tests::render::render_packets(&plain, W, H);
+    assert_frames_within(&fast_img, &plain_img, &Tolerance::STRICT_RENDER, "pinhole");
+    assert!(fc.primary_steps * 3 < pc.primary_steps, "{fc:?} {pc:?}");
+    assert_eq!(fc.nonfinite_pixels, 0);
+    let dof = CameraEffectsScene::DOF;
+    let lens_frame = |shader: &SceneShader<'_, CameraEffectsScene>, i: u32| {
+        let mut f = Frame::new(W, H);
+        let mut c = Counters::default();
+        for y in 0..H {
+            for x in 0..W {
+                let ray = lens_ray(shader.camera(), &dof, x, y, W, H, i);
+                let colour = scene
+                    .effects
+                    .display(shader.radiance(&ray, &mut c), Vec2::ZERO);
+                f.pixels[(y * W + x) as usize] = pack(colour, &mut c);
+            }
+        }
+        f
+    };
+    for i in [0, 3, 5] {
+        let (a, b) = (lens_frame(&fast, i), lens_frame(&plain, i));
+        assert_frames_within(&a, &b, &Tolerance::STRICT_RENDER, &format!("lens ray {i}"));
+    }
 }

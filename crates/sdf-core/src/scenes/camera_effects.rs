@@ -3,9 +3,9 @@
 //! "bulbs" whose broad highlight (linear radiance up to ~7) blooms.
 
 use glam::Vec3;
-use wide::CmpLt;
+use wide::{CmpGt, CmpLt};
 
-use crate::accel::{floor_nearer_than_parts_x8, Aabb, Layout};
+use crate::accel::{Aabb, Layout};
 use crate::bloom::Bloom;
 use crate::camera::{Camera, OrbitCamera};
 use crate::camera_effects::DepthOfField;
@@ -58,19 +58,17 @@ impl CameraEffectsScene {
             (b[2], q, bulb),
         ]
     };
-    /// A box around each sphere, then each bulb (the ball's own box grown by 0.01): within
-    /// them lies every surface but the floor.
-    pub const PARTS: [Aabb; 8] = {
+    /// The layout's parts: a box around each sphere (its own box grown by 0.01), the
+    /// nearest and middle bulbs' boxes joined to the first and second sphere's, the far bulb's
+    /// to the fourth's (fewer boxes to test a ray against, little more space to march).
+    pub const PARTS: [Aabb; 5] = {
         let b = Self::BALLS;
         [
-            ball_box(b[0].0, b[0].1),
-            ball_box(b[1].0, b[1].1),
+            join(ball_box(b[0].0, b[0].1), ball_box(b[5].0, b[5].1)),
+            join(ball_box(b[1].0, b[1].1), ball_box(b[6].0, b[6].1)),
             ball_box(b[2].0, b[2].1),
-            ball_box(b[3].0, b[3].1),
+            join(ball_box(b[3].0, b[3].1), ball_box(b[7].0, b[7].1)),
             ball_box(b[4].0, b[4].1),
-            ball_box(b[5].0, b[5].1),
-            ball_box(b[6].0, b[6].1),
-            ball_box(b[7].0, b[7].1),
         ]
     };
     /// The eye of the default view.
@@ -164,6 +162,16 @@ const fn ball_box(c: Vec3, r: f32) -> Aabb {
     )
 }
 
+/// The box around boxes `a` and `b`.
+const fn join(a: Aabb, b: Aabb) -> Aabb {
+    let (l, h) = (a.min, a.max);
+    let (m, k) = (b.min, b.max);
+    Aabb::new(
+        Vec3::new(l.x.min(m.x), l.y.min(m.y), l.z.min(m.z)),
+        Vec3::new(h.x.max(k.x), h.y.max(k.y), h.z.max(k.z)),
+    )
+}
+
 impl Sdf for CameraEffectsScene {
     #[inline]
     fn distance(&self, p: Vec3) -> f32 {
@@ -218,30 +226,32 @@ impl Sdf for CameraEffectsScene {
         id.to_array().map(|x| x as MaterialId)
     }
 
-    /// Within `radius` of `p` the floor is at most `p.y + radius` away and every ball at least
-    /// its box's distance minus `radius` (the balls are exact): where the second is larger
-    /// (with a margin for rounding), `min` picks the floor's distance bit for bit.
+    /// Within `radius` of `p` the floor is at most `p.y + radius` away and the balls at least
+    /// their distance at `p` minus `radius` (they are exact, so 1-Lipschitz): where the second
+    /// is larger (with a margin for rounding), `min` picks the floor's distance bit for bit.
     #[inline]
     fn floor_alone_x8(&self, p: Vec3x8, radius: f32) -> (u32, MaterialId) {
-        let alone = floor_nearer_than_parts_x8(&Self::PARTS, 0.0, p, radius);
-        (alone, Self::FLOOR)
+        let floor = sd_plane_x8(p, 0.0) + F8::splat(radius + 1e-3);
+        let balls = self.objects_x8(p) - F8::splat(radius);
+        (balls.cmp_gt(floor).move_mask() as u32, Self::FLOOR)
     }
 
-    /// The floor `y = 0` and the box around the spheres and bulbs.
+    /// The floor `y = 0` and the box around the balls' boxes.
     #[inline]
     fn layout(&self) -> Option<Layout> {
-        let ball = |c: Vec3, r: f32| Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
-        let mut bounds = ball(Self::SPHERES[0], Self::RADIUS);
-        for c in Self::SPHERES {
-            bounds = bounds.union(ball(c, Self::RADIUS));
-        }
-        for c in Self::BULBS {
-            bounds = bounds.union(ball(c, Self::BULB_RADIUS));
+        let mut bounds = Self::PARTS[0];
+        for b in Self::PARTS {
+            bounds = bounds.union(b);
         }
         Some(Layout {
             floor: Some(0.0),
-            bounds: bounds.grown(0.01),
+            bounds,
         })
+    }
+
+    #[inline]
+    fn layout_parts(&self) -> &[Aabb] {
+        &Self::PARTS
     }
 }
 
@@ -267,13 +277,13 @@ mod packet_tests {
     fn every_ball_lies_in_its_part() {
         let scene = CameraEffectsScene;
         let region = Aabb::new(Vec3::new(-8.0, -1.0, -6.0), Vec3::new(8.0, 8.0, 12.0));
-        let parts = &CameraEffectsScene::PARTS;
+        let parts = scene.layout_parts();
         assert_eq!(
             parts_violation(&scene, Some(0.0), parts, region, 200_000, 1.0),
             None
         );
-        // The check is real: without the last bulb's box it is caught.
-        assert!(parts_violation(&scene, Some(0.0), &parts[..7], region, 200_000, 1.0).is_some());
+        // The check is real: without the last sphere's box it is caught.
+        assert!(parts_violation(&scene, Some(0.0), &parts[..4], region, 200_000, 1.0).is_some());
     }
 
     #[test]
