@@ -30,15 +30,16 @@ impl<S: Sdf> SceneShader<'_, S> {
         c: &mut Counters,
     ) -> ([Vec3; LANES], [u32; LANES]) {
         let n = n.min(LANES);
-        if let Some((linear, results)) = self.radiance_results_x8(rays, n, c) {
-            return (
-                linear,
-                std::array::from_fn(|i| if i < n { results[i].steps } else { 0 }),
-            );
-        }
-        // No packet form: ray by ray, the plain way.
         let mut linear = [Vec3::ZERO; LANES];
         let mut steps = [0u32; LANES];
+        let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
+        if self.radiance_results_into_x8(rays, n, &mut linear, &mut results, c) {
+            for (s, r) in steps.iter_mut().zip(&results).take(n) {
+                *s = r.steps;
+            }
+            return (linear, steps);
+        }
+        // No packet form: ray by ray, the plain way.
         for i in 0..n {
             let before = c.primary_steps;
             linear[i] = self.radiance(&rays[i], c);
@@ -55,16 +56,34 @@ impl<S: Sdf> SceneShader<'_, S> {
         n: usize,
         c: &mut Counters,
     ) -> Option<([Vec3; LANES], [MarchResult; LANES])> {
-        let scene = self.scene;
-        let n = n.min(LANES);
-        if !S::SIMD || scene.march.relaxation > 1.0 || textbook() || n == 0 {
-            return None;
-        }
         let mut linear = [Vec3::ZERO; LANES];
         let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
-        // Lanes past `n` repeat the last ray (and are masked off).
-        let rays: [Ray; LANES] = std::array::from_fn(|i| rays[i.min(n - 1)]);
-        self.radiance_into_x8(&rays, n, &mut linear, &mut results, c);
-        Some((linear, results))
+        self.radiance_results_into_x8(rays, n, &mut linear, &mut results, c)
+            .then_some((linear, results))
+    }
+
+    /// [`Self::radiance_results_x8`] into `linear` and `results` (the first `n` lanes): whether
+    /// the packet path applied (if not, nothing was written). A full span's rays are marched
+    /// as they are, a short one's with its last ray repeated.
+    fn radiance_results_into_x8(
+        &self,
+        rays: &[Ray; LANES],
+        n: usize,
+        linear: &mut [Vec3; LANES],
+        results: &mut [MarchResult; LANES],
+        c: &mut Counters,
+    ) -> bool {
+        let n = n.min(LANES);
+        if !S::SIMD || self.scene.march.relaxation > 1.0 || textbook() || n == 0 {
+            return false;
+        }
+        if n == LANES {
+            self.radiance_into_x8(rays, n, linear, results, c);
+        } else {
+            // Lanes past `n` repeat the last ray (and are masked off).
+            let rays: [Ray; LANES] = std::array::from_fn(|i| rays[i.min(n - 1)]);
+            self.radiance_into_x8(&rays, n, linear, results, c);
+        }
+        true
     }
 }
