@@ -155,20 +155,29 @@ impl CameraEffectsScene {
 
 /// The box of the ball at `c` with radius `r`, grown by 0.01.
 const fn ball_box(c: Vec3, r: f32) -> Aabb {
-    let r = r + 0.01;
-    Aabb::new(
-        Vec3::new(c.x - r, c.y - r, c.z - r),
-        Vec3::new(c.x + r, c.y + r, c.z + r),
-    )
+    Aabb::around(c, Vec3::splat(r), 0.01)
 }
 
 /// The box around boxes `a` and `b`.
 const fn join(a: Aabb, b: Aabb) -> Aabb {
-    let (l, h) = (a.min, a.max);
-    let (m, k) = (b.min, b.max);
+    const fn lo(a: f32, b: f32) -> f32 {
+        if a < b {
+            a
+        } else {
+            b
+        }
+    }
+    const fn hi(a: f32, b: f32) -> f32 {
+        if a > b {
+            a
+        } else {
+            b
+        }
+    }
+    let (l, h, m, k) = (a.min, a.max, b.min, b.max);
     Aabb::new(
-        Vec3::new(l.x.min(m.x), l.y.min(m.y), l.z.min(m.z)),
-        Vec3::new(h.x.max(k.x), h.y.max(k.y), h.z.max(k.z)),
+        Vec3::new(lo(l.x, m.x), lo(l.y, m.y), lo(l.z, m.z)),
+        Vec3::new(hi(h.x, k.x), hi(h.y, k.y), hi(h.z, k.z)),
     )
 }
 
