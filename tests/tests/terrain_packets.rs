@@ -158,8 +158,9 @@ fn march_of_eight_rays_is_the_scalar_march() {
 fn assert_spans_equal(scene: &sdf_core::scene::Scene<TerrainScene>, method: TerrainMarch) {
     let (w, h) = (213, 120); // not a multiple of eight: the last span is short
     let mut shader = TerrainShader::new(scene, method);
-    // Without over-relaxation the packet path is the plain code bit for bit.
+    // Without over-relaxation and local bounds the packet path is the plain code bit for bit.
     shader.relaxation = 1.0;
+    shader.local = false;
     let mut plain = Counters::default();
     let mut span = Counters::default();
     let mut out = [Vec3::ZERO; TERRAIN_LANES];

@@ -131,7 +131,9 @@ impl Demo {
     }
 
     fn set_fbm(&mut self) {
-        self.scene.sdf.terrain = Terrain::Fbm(TerrainScene::fbm(self.octaves));
+        self.scene
+            .sdf
+            .set_terrain(Terrain::Fbm(TerrainScene::fbm(self.octaves)));
     }
 }
 
@@ -162,7 +164,9 @@ impl Chapter for Demo {
         match key {
             Key::T => match self.scene.sdf.terrain {
                 Terrain::Fbm(_) => {
-                    self.scene.sdf.terrain = Terrain::Texture(Arc::clone(&self.texture));
+                    self.scene
+                        .sdf
+                        .set_terrain(Terrain::Texture(Arc::clone(&self.texture)));
                 }
                 Terrain::Texture(_) => self.set_fbm(),
             },

@@ -10,6 +10,8 @@
 //! `normalize(−∂h/∂x, 1, −∂h/∂z)` from the fbm gradient, albedo blended by height and slope, a
 //! soft terrain shadow, a reflecting lake, sky and height fog.
 
+use std::sync::Arc;
+
 use glam::{Vec2, Vec3};
 
 use crate::camera::Camera;
@@ -18,7 +20,9 @@ use crate::noise::{value_noise, Fbm};
 use crate::normals::NormalMethod;
 use crate::scene::{Effects, Fog, Light, Material, Scene, ShadingModel, Shadows, Sky};
 use crate::sdf::{MaterialId, Sample, Sdf};
-use crate::terrain::{bound_distance, height_normal, smoothstep, FbmTerrain, HeightField, Terrain};
+use crate::terrain::{
+    bound_distance, height_normal, smoothstep, FbmTerrain, HeightField, LocalBounds, Terrain,
+};
 
 /// The landscape: a height field and a lake.
 #[derive(Clone, Debug)]
@@ -29,6 +33,10 @@ pub struct TerrainScene {
     pub water_level: f32,
     /// Height above which flat enough ground is snow.
     pub snow_line: f32,
+    /// Local height and slope bounds of an fbm terrain over the flight's region
+    /// ([`TerrainScene::LOCAL_REGION`]), built once with the terrain; the packet march uses
+    /// them when they belong to `terrain` ([`TerrainScene::set_terrain`] keeps them so).
+    pub local_bounds: Option<Arc<LocalBounds>>,
 }
 
 impl TerrainScene {
@@ -62,14 +70,36 @@ impl TerrainScene {
         )
     }
 
-    /// The landscape over `terrain` with the lake at 0 and snow above 2.2.
+    /// Where [`TerrainScene::local_bounds`] are kept: `(x0, z0, tile, nx, nz)`, tiles of one
+    /// unit from `x = −96` to `96` and `z = −64` to `224`, the flight's first two minutes and
+    /// 90 units (the march's far limit) around them. Outside, the global bound alone.
+    pub const LOCAL_REGION: (f32, f32, f32, usize, usize) = (-96.0, -64.0, 1.0, 192, 288);
+
+    /// The landscape over `terrain` with the lake at 0 and snow above 2.2 (and the local bounds
+    /// of an fbm terrain).
     #[must_use]
     pub fn new(terrain: Terrain) -> TerrainScene {
-        TerrainScene {
-            terrain,
+        let mut scene = TerrainScene {
+            terrain: Terrain::Fbm(Self::fbm(1)),
             water_level: 0.0,
             snow_line: 2.2,
-        }
+            local_bounds: None,
+        };
+        scene.set_terrain(terrain);
+        scene
+    }
+
+    /// Replace the height field, and build the local bounds for it (an fbm's, over
+    /// [`TerrainScene::LOCAL_REGION`]; none for a height map).
+    pub fn set_terrain(&mut self, terrain: Terrain) {
+        self.local_bounds = match &terrain {
+            Terrain::Fbm(f) => {
+                let (x0, z0, tile, nx, nz) = Self::LOCAL_REGION;
+                LocalBounds::new(f, x0, z0, tile, nx, nz).map(Arc::new)
+            }
+            Terrain::Texture(_) => None,
+        };
+        self.terrain = terrain;
     }
 
     /// The fbm landscape with `octaves` octaves.

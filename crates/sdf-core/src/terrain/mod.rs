@@ -22,16 +22,18 @@ use std::sync::Arc;
 use glam::{Vec2, Vec3};
 
 mod fbm;
+mod local;
 mod march;
 mod packet;
 mod shader;
 mod texture;
 
 pub use fbm::FbmTerrain;
+pub use local::{LocalBounds, TileRay, CELL_LIMIT, COARSE, HEIGHT_MARGIN, SKIP_TILES};
 pub use march::{march_terrain, TerrainMarch};
 pub use packet::{
-    march_bisection_x8, march_bounded_relaxed_x8, march_bounded_x8, terrain_shadow_x8, BoundX8,
-    TERRAIN_LANES,
+    march_bisection_x8, march_bounded_relaxed_x8, march_bounded_x8, march_local_relaxed_x8,
+    terrain_shadow_x8, BoundX8, TERRAIN_LANES,
 };
 pub use shader::{terrain_shadow, TerrainShader};
 pub use texture::TextureHeightField;

@@ -70,12 +70,18 @@ pub struct TerrainShader<'a> {
     /// ([`march_bounded_relaxed_x8`]); 1 is the plain march bit for bit. Default
     /// [`TerrainShader::RELAXATION`]. The plain path (`accel::textbook()`, `shade`) ignores it.
     pub relaxation: f32,
+    /// Whether the packet path's bounded primary march uses the scene's
+    /// [`TerrainScene::local_bounds`] ([`march_local_relaxed_x8`]); default true. With
+    /// `relaxation` 1 and `local` false the packet path is the plain march bit for bit.
+    pub local: bool,
 }
 
 impl<'a> TerrainShader<'a> {
-    /// The packet path's over-relaxation: 1.6 took 35 % fewer primary steps in the default
-    /// frame than 1 (1.2: 16 %, 1.4: 28 %, 1.8: 9 %, it fails the overlap test too often).
-    pub const RELAXATION: f32 = 1.6;
+    /// The packet path's over-relaxation: with the local bounds and one safe step after a failed
+    /// overlap test, 1.5 took the fewest primary steps in the default frame (14.2 per pixel at
+    /// 320 × 180; 1.4: 14.9, 1.6: 14.9, 1.7: 17.2). Without local bounds 1.6 was best (35 %
+    /// fewer steps than 1; 1.2: 16 %, 1.4: 28 %, 1.8: 9 %, it fails the overlap test too often).
+    pub const RELAXATION: f32 = 1.5;
 
     /// A shader for `scene` marching with `method`.
     #[must_use]
@@ -84,6 +90,7 @@ impl<'a> TerrainShader<'a> {
             scene,
             method,
             relaxation: Self::RELAXATION,
+            local: true,
         }
     }
 
@@ -191,8 +198,13 @@ impl<'a> TerrainShader<'a> {
                         min_step,
                         active,
                     ),
-                    _ => march_bounded_relaxed_x8(
+                    _ => march_local_relaxed_x8(
                         fbm,
+                        self.scene
+                            .sdf
+                            .local_bounds
+                            .as_deref()
+                            .filter(|_| self.local),
                         rays,
                         &max_distance,
                         settings,

@@ -1,0 +1,502 @@
+//! Local bounds of an fbm terrain: a grid of square tiles over a finite region, each with a
+//! proven upper bound of the height and of the slope over the tile.
+//!
+//! The global bound `(y − h) / sqrt(1 + L²)` uses the fbm's `L`, the sum of every octave's
+//! largest slope, about twice the slope the sum reaches anywhere. Over one tile most octaves are
+//! far from their steepest, and the low ones far from their highest, so per tile:
+//!
+//! - **Height.** Value noise in one lattice cell is `a + (b − a) u + (c − a) v + (a − b − c + d)
+//!   u v` with `u = fade(fx)`, `v = fade(fz)`: bilinear in `(u, v)`, and `fade` is monotone, so
+//!   over a box `[fx₀, fx₁] × [fz₀, fz₁]` of the cell the largest value is at one of the box's
+//!   four corners. The tile's image in an octave's lattice (a rotated square) lies in its
+//!   bounding box, so the octave's largest value over the tile is the largest corner value of
+//!   that box clipped to each cell it crosses. Summed over the octaves (each times its
+//!   amplitude), plus the base, that is a bound of `h` over the tile (`top`).
+//! - **Slope.** In the same cell `∂n/∂x = u'(fx) · ((b − a) + (a − b − c + d) v)`: `u'` is
+//!   largest at `fx = 1/2` or at the end of the box nearer to it, the second factor is linear in
+//!   `v`, largest in magnitude at `v₀` or `v₁`; likewise `∂n/∂z`. `|∇n| <= sqrt(gx² + gz²)` and
+//!   at most [`NOISE_GRADIENT_BOUND`]; times amplitude and frequency, summed over the octaves,
+//!   a bound of `|∇h|` over the tile.
+//!
+//! An octave whose box crosses more than [`CELL_LIMIT`] cells takes the global values (1 and
+//! [`NOISE_GRADIENT_BOUND`]). The boxes are widened by a margin for the float rounding of the
+//! octave walk, the heights by [`HEIGHT_MARGIN`].
+//!
+//! [`LocalBounds::refine`] uses them as two more distance bounds at a point `p` over tile `T`,
+//! with `N` the 3 × 3 tiles around `T` and `r` the horizontal distance from `p` to the edge of
+//! `N` (at least one tile):
+//!
+//! ```text
+//! d(p) >= min(y − top(N), r)                      (y above every tile of N)
+//! d(p) >= min((y − h(p)) / sqrt(1 + L(N)²), r)    (y above the ground)
+//! ```
+//!
+//! A surface point nearer than `r` lies over `N`, so it is below `top(N)` and within the cone of
+//! slope `L(N)` from the ground under `p`. Outside the region (and in its border tiles) the
+//! global bound stands alone.
+
+use glam::Vec3;
+
+use crate::ray::Ray;
+
+use crate::noise::{hash2, NOISE_GRADIENT_BOUND};
+
+use super::{FbmTerrain, HeightField};
+
+/// Most lattice cells an octave's box may cross before the octave takes its global bounds.
+pub const CELL_LIMIT: usize = 16;
+
+/// Most tiles or blocks [`LocalBounds::clear_ahead`] walks through in one call.
+pub const SKIP_TILES: usize = 16;
+
+/// Tiles per side of the walk's blocks (a block's height bound is the largest of its tiles').
+pub const COARSE: usize = 4;
+
+/// Added to every tile's height bound: far more than the float rounding of the octave sum.
+pub const HEIGHT_MARGIN: f32 = 1e-4;
+
+/// One tile's bounds over the 3 × 3 tiles around it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Tile {
+    /// Upper bound of `h` over the 3 × 3 tiles around it (infinite at the region's border).
+    top: f32,
+    /// `1 / sqrt(1 + L²)`, `L` an upper bound of `|∇h|` over the 3 × 3 tiles around it (the
+    /// global one at the border).
+    inv_slope: f32,
+}
+
+/// Proven upper bounds of the height and the slope of one [`FbmTerrain`] per square tile of a
+/// finite region (see the module docs); built once per terrain.
+#[derive(Clone, PartialEq)]
+pub struct LocalBounds {
+    terrain: FbmTerrain,
+    x0: f32,
+    z0: f32,
+    tile: f32,
+    inv_tile: f32,
+    nx: usize,
+    nz: usize,
+    /// Each tile's own height bound (what the walk reads).
+    tops: Vec<f32>,
+    /// The terrain's highest ground ([`HeightField::max_height`]).
+    top: f32,
+    /// Blocks of `COARSE × COARSE` tiles per row.
+    nbx: usize,
+    /// Each block's height bound (infinite for a block the grid does not fill).
+    block_tops: Vec<f32>,
+    tiles: Vec<Tile>,
+}
+
+impl std::fmt::Debug for LocalBounds {
+    /// The grid's placement, not its tiles.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LocalBounds")
+            .field("x0", &self.x0)
+            .field("z0", &self.z0)
+            .field("tile", &self.tile)
+            .field("nx", &self.nx)
+            .field("nz", &self.nz)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The bounds of one octave over one box of its lattice: the largest value and the largest
+/// gradient length of the noise (in lattice units).
+fn octave_box_bounds(lx: (f64, f64), lz: (f64, f64)) -> (f64, f64) {
+    let (cx0, cx1) = (lx.0.floor() as i64, lx.1.floor() as i64);
+    let (cz0, cz1) = (lz.0.floor() as i64, lz.1.floor() as i64);
+    let cells = ((cx1 - cx0 + 1) * (cz1 - cz0 + 1)) as usize;
+    let global = f64::from(NOISE_GRADIENT_BOUND);
+    if cells > CELL_LIMIT || cx0 < i64::from(i32::MIN) || cx1 >= i64::from(i32::MAX) {
+        return (1.0, global);
+    }
+    let fade = |f: f64| f * f * f * (f * (f * 6.0 - 15.0) + 10.0);
+    let dfade = |f: f64| 30.0 * f * f * (1.0 - f) * (1.0 - f);
+    // The largest u' over [f0, f1]: at 1/2 if inside, else at the end nearer to it.
+    let dfade_max = |f0: f64, f1: f64| {
+        if f0 <= 0.5 && 0.5 <= f1 {
+            1.875
+        } else {
+            dfade(f0).max(dfade(f1))
+        }
+    };
+    let (mut vmax, mut gmax) = (f64::NEG_INFINITY, 0.0_f64);
+    for cz in cz0..=cz1 {
+        let (fz0, fz1) = ((lz.0 - cz as f64).max(0.0), (lz.1 - cz as f64).min(1.0));
+        let (v0, v1) = (fade(fz0), fade(fz1));
+        let dv = dfade_max(fz0, fz1);
+        for cx in cx0..=cx1 {
+            let (fx0, fx1) = ((lx.0 - cx as f64).max(0.0), (lx.1 - cx as f64).min(1.0));
+            let (u0, u1) = (fade(fx0), fade(fx1));
+            let du = dfade_max(fx0, fx1);
+            let (ix, iz) = (cx as i32, cz as i32);
+            let a = f64::from(hash2(ix, iz));
+            let b = f64::from(hash2(ix.wrapping_add(1), iz));
+            let c = f64::from(hash2(ix, iz.wrapping_add(1)));
+            let d = f64::from(hash2(ix.wrapping_add(1), iz.wrapping_add(1)));
+            let (k1, k2, k4) = (b - a, c - a, a - b - c + d);
+            let n = |u: f64, v: f64| a + k1 * u + k2 * v + k4 * u * v;
+            vmax = vmax.max(n(u0, v0).max(n(u1, v0)).max(n(u0, v1)).max(n(u1, v1)));
+            let gx = du * (k1 + k4 * v0).abs().max((k1 + k4 * v1).abs());
+            let gz = dv * (k2 + k4 * u0).abs().max((k2 + k4 * u1).abs());
+            gmax = gmax.max((gx * gx + gz * gz).sqrt());
+        }
+    }
+    (vmax.min(1.0), gmax.min(global))
+}
+
+impl LocalBounds {
+    /// The bounds of `terrain` over `nx × nz` tiles of side `tile`, the first one's corner at
+    /// `(x0, z0)`. `None` unless the sizes are positive and finite.
+    #[must_use]
+    pub fn new(
+        terrain: &FbmTerrain,
+        x0: f32,
+        z0: f32,
+        tile: f32,
+        nx: usize,
+        nz: usize,
+    ) -> Option<LocalBounds> {
+        if !(tile > 0.0 && tile.is_finite() && x0.is_finite() && z0.is_finite()) || nx < 3 || nz < 3
+        {
+            return None;
+        }
+        let own: Vec<(f32, f32)> = (0..nx * nz)
+            .map(|i| {
+                let (ix, iz) = (i % nx, i / nx);
+                let x = f64::from(x0) + ix as f64 * f64::from(tile);
+                let z = f64::from(z0) + iz as f64 * f64::from(tile);
+                tile_bounds(terrain, (x, x + f64::from(tile)), (z, z + f64::from(tile)))
+            })
+            .collect();
+        let global_inv = {
+            let l = terrain.lipschitz();
+            1.0 / (1.0 + l * l).sqrt()
+        };
+        let mut tiles = Vec::with_capacity(nx * nz);
+        for iz in 0..nz {
+            for ix in 0..nx {
+                let border = ix == 0 || iz == 0 || ix + 1 == nx || iz + 1 == nz;
+                let (top, inv_slope) = if border {
+                    (f32::INFINITY, global_inv)
+                } else {
+                    let mut top = f32::NEG_INFINITY;
+                    let mut slope = 0.0_f32;
+                    for jz in iz - 1..=iz + 1 {
+                        for jx in ix - 1..=ix + 1 {
+                            let (t, s) = own[jz * nx + jx];
+                            top = top.max(t);
+                            slope = slope.max(s);
+                        }
+                    }
+                    (top, 1.0 / (1.0 + slope * slope).sqrt())
+                };
+                tiles.push(Tile { top, inv_slope });
+            }
+        }
+        let (nbx, nbz) = (nx.div_ceil(COARSE), nz.div_ceil(COARSE));
+        let mut block_tops = vec![f32::NEG_INFINITY; nbx * nbz];
+        for (i, o) in own.iter().enumerate() {
+            let (ix, iz) = (i % nx, i / nx);
+            let b = &mut block_tops[(iz / COARSE) * nbx + ix / COARSE];
+            *b = b.max(o.0);
+        }
+        for bz in 0..nbz {
+            for bx in 0..nbx {
+                if (bx + 1) * COARSE > nx || (bz + 1) * COARSE > nz {
+                    block_tops[bz * nbx + bx] = f32::INFINITY;
+                }
+            }
+        }
+        Some(LocalBounds {
+            nbx,
+            block_tops,
+            tops: own.iter().map(|o| o.0).collect(),
+            top: terrain.max_height(),
+            terrain: *terrain,
+            x0,
+            z0,
+            tile,
+            inv_tile: 1.0 / tile,
+            nx,
+            nz,
+            tiles,
+        })
+    }
+
+    /// The terrain the bounds were built for.
+    #[must_use]
+    pub fn terrain(&self) -> &FbmTerrain {
+        &self.terrain
+    }
+
+    /// The tile side.
+    #[must_use]
+    pub fn tile(&self) -> f32 {
+        self.tile
+    }
+
+    /// The tile under `(x, z)` as `(index, horizontal distance to the edge of its 3 × 3
+    /// neighbourhood)`, or `None` outside the grid.
+    #[inline]
+    fn locate(&self, x: f32, z: f32) -> Option<(usize, f32)> {
+        let fx = (x - self.x0) * self.inv_tile;
+        let fz = (z - self.z0) * self.inv_tile;
+        // Also false for NaN.
+        if !(fx >= 0.0 && fz >= 0.0 && fx < self.nx as f32 && fz < self.nz as f32) {
+            return None;
+        }
+        let (ix, iz) = (
+            (fx as usize).min(self.nx - 1),
+            (fz as usize).min(self.nz - 1),
+        );
+        let (rx, rz) = (fx - ix as f32, fz - iz as f32);
+        let edge = 1.0 + rx.min(1.0 - rx).min(rz).min(1.0 - rz).max(0.0);
+        Some((iz * self.nx + ix, edge * self.tile))
+    }
+
+    /// The upper bound of `h` over the tile under `(x, z)` (the global one outside the grid).
+    #[must_use]
+    pub fn top_at(&self, x: f32, z: f32) -> f32 {
+        match self.locate(x, z) {
+            Some((i, _)) => self.tops[i],
+            None => self.terrain.max_height(),
+        }
+    }
+
+    /// The upper bound of `|∇h|` over the 3 × 3 tiles around `(x, z)` (the global `L`
+    /// outside the grid and at its border).
+    #[must_use]
+    pub fn slope_at(&self, x: f32, z: f32) -> f32 {
+        let inv = match self.locate(x, z) {
+            Some((i, _)) => self.tiles[i].inv_slope,
+            None => return self.terrain.lipschitz(),
+        };
+        (1.0 / (inv * inv) - 1.0).max(0.0).sqrt()
+    }
+
+    /// A distance bound at `p` at least `d` (the terrain's own bound there): `d` raised by the
+    /// local bounds of the module docs. `height` is `h(p)` if known (else `None`). A NaN `d`
+    /// stays NaN; below the ground, or outside the grid, `d` is returned as it is. Never more
+    /// than `y − h(p)` above the ground.
+    #[inline]
+    #[must_use]
+    pub fn refine(&self, p: Vec3, d: f32, height: Option<f32>) -> f32 {
+        if d.is_nan() {
+            return d;
+        }
+        let Some((i, edge)) = self.locate(p.x, p.z) else {
+            return d;
+        };
+        let t = self.tiles[i];
+        let mut best = d;
+        if p.y > t.top {
+            best = best.max((p.y - t.top).min(edge));
+        }
+        if let Some(h) = height {
+            if p.y > h {
+                best = best.max(((p.y - h) * t.inv_slope).min(edge));
+            }
+        }
+        best
+    }
+}
+
+impl LocalBounds {
+    /// How far the ray runs from `t` (through at most [`SKIP_TILES`] tiles) above the height
+    /// bound of every tile it crosses: a segment with no ground (0 where `t` is below its
+    /// tile's bound or outside the grid; infinite when the segment reaches `t_max` or the ray
+    /// climbs above the highest ground). Each
+    /// tile boundary is computed from the ray's origin, not accumulated.
+    #[must_use]
+    pub fn clear_ahead(&self, ray: &TileRay, t: f32, t_max: f32) -> f32 {
+        if ray.dir.y >= 0.0 && ray.origin.y + ray.dir.y * t > self.top {
+            // Above all the ground and not coming down.
+            return f32::INFINITY;
+        }
+        let (x, z) = (ray.origin.x + ray.dir.x * t, ray.origin.z + ray.dir.z * t);
+        let Some((first, _)) = self.locate(x, z) else {
+            return 0.0;
+        };
+        let (mut ix, mut iz) = ((first % self.nx) as i64, (first / self.nx) as i64);
+        let mut tc = t;
+        let c = COARSE as i64;
+        for _ in 0..SKIP_TILES {
+            // A whole block of COARSE × COARSE tiles first, else the one tile.
+            let (bx, bz) = (ix / c, iz / c);
+            let block_top = self.block_tops[bz as usize * self.nbx + bx as usize];
+            let block = self.cross_box(ray, tc, t_max, block_top, (bx, bz), COARSE as f32);
+            if block == Cross::Far {
+                return f32::INFINITY;
+            }
+            if let Cross::Exit { t: exit, along_x } = block {
+                tc = exit;
+                // The tile past the block's edge; the other axis from the exit point, kept
+                // within the block's row (a tile off by rounding is left at once).
+                let inside = |v: f32, v0: f32, b: i64| {
+                    (((v - v0) * self.inv_tile).floor() as i64).clamp(b * c, b * c + c - 1)
+                };
+                if along_x {
+                    ix = if ray.step_x > 0 {
+                        (bx + 1) * c
+                    } else {
+                        bx * c - 1
+                    };
+                    iz = inside(ray.origin.z + ray.dir.z * tc, self.z0, bz);
+                } else {
+                    iz = if ray.step_z > 0 {
+                        (bz + 1) * c
+                    } else {
+                        bz * c - 1
+                    };
+                    ix = inside(ray.origin.x + ray.dir.x * tc, self.x0, bx);
+                }
+            } else {
+                let top = self.tops[iz as usize * self.nx + ix as usize];
+                match self.cross_box(ray, tc, t_max, top, (ix, iz), 1.0) {
+                    Cross::Blocked => break,
+                    Cross::Descend(d) => {
+                        tc = d;
+                        break;
+                    }
+                    Cross::Far => return f32::INFINITY,
+                    Cross::Exit { t: exit, along_x } => {
+                        tc = exit;
+                        if along_x {
+                            ix += ray.step_x;
+                        } else {
+                            iz += ray.step_z;
+                        }
+                    }
+                }
+            }
+            if ix < 0 || iz < 0 || ix >= self.nx as i64 || iz >= self.nz as i64 {
+                break;
+            }
+        }
+        (tc - t).max(0.0)
+    }
+
+    /// The ray from `tc` over the box `(ix, iz)` of `size` tiles with height bound `top`.
+    #[inline]
+    fn cross_box(
+        &self,
+        ray: &TileRay,
+        tc: f32,
+        t_max: f32,
+        top: f32,
+        (ix, iz): (i64, i64),
+        size: f32,
+    ) -> Cross {
+        let y = ray.origin.y + ray.dir.y * tc;
+        if !(y > top) {
+            return Cross::Blocked;
+        }
+        // Where x and z reach the box's far edges.
+        let side = self.tile * size;
+        let tx = (self.x0 + (ix + ray.ahead_x) as f32 * side - ray.origin.x) * ray.inv_x;
+        let tz = (self.z0 + (iz + ray.ahead_z) as f32 * side - ray.origin.z) * ray.inv_z;
+        let exit = tx.min(tz).min(t_max);
+        if ray.dir.y < 0.0 && ray.origin.y + ray.dir.y * exit <= top {
+            // Down to the box's bound inside the box.
+            return Cross::Descend(tc.max(tc + (y - top) / -ray.dir.y).min(exit));
+        }
+        if exit >= t_max {
+            // Clear to the far limit: no ground before it.
+            return Cross::Far;
+        }
+        Cross::Exit {
+            t: tc.max(exit),
+            along_x: tx < tz,
+        }
+    }
+}
+
+/// How a ray leaves a box of [`LocalBounds::clear_ahead`]'s walk.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Cross {
+    /// It starts at or below the box's bound.
+    Blocked,
+    /// It comes down to the bound inside the box, at this `t`.
+    Descend(f32),
+    /// It stays above up to the far limit.
+    Far,
+    /// It leaves the box above the bound at `t`, through an edge of constant x (`along_x`) or z.
+    Exit {
+        /// Where it leaves.
+        t: f32,
+        /// Through an edge of constant x.
+        along_x: bool,
+    },
+}
+
+/// A ray set up for [`LocalBounds::clear_ahead`]: its inverse direction in x and z and which
+/// way it crosses the tiles.
+#[derive(Clone, Copy, Debug)]
+pub struct TileRay {
+    origin: Vec3,
+    dir: Vec3,
+    inv_x: f32,
+    inv_z: f32,
+    step_x: i64,
+    step_z: i64,
+    ahead_x: i64,
+    ahead_z: i64,
+}
+
+impl TileRay {
+    /// Set up `ray` (a zero x or z direction never reaches a tile edge in that axis).
+    #[must_use]
+    pub fn new(ray: &Ray) -> TileRay {
+        let inv = |d: f32| if d == 0.0 { f32::INFINITY } else { 1.0 / d };
+        TileRay {
+            origin: ray.origin,
+            dir: ray.dir,
+            inv_x: inv(ray.dir.x),
+            inv_z: inv(ray.dir.z),
+            step_x: if ray.dir.x > 0.0 { 1 } else { -1 },
+            step_z: if ray.dir.z > 0.0 { 1 } else { -1 },
+            ahead_x: i64::from(ray.dir.x > 0.0),
+            ahead_z: i64::from(ray.dir.z > 0.0),
+        }
+    }
+}
+
+/// `(upper bound of h, upper bound of |∇h|)` over the world box `x × z`.
+fn tile_bounds(terrain: &FbmTerrain, x: (f64, f64), z: (f64, f64)) -> (f32, f32) {
+    let fbm = terrain.fbm();
+    let step = fbm.rotation * fbm.lacunarity;
+    let (m00, m10) = (f64::from(step.x_axis.x), f64::from(step.x_axis.y));
+    let (m01, m11) = (f64::from(step.y_axis.x), f64::from(step.y_axis.y));
+    let freq = f64::from(fbm.frequency);
+    let mut corners =
+        [(x.0, z.0), (x.1, z.0), (x.0, z.1), (x.1, z.1)].map(|(a, b)| (a * freq, b * freq));
+    let mut amplitude = f64::from(fbm.amplitude);
+    let mut frequency = freq;
+    let (mut top, mut slope) = (0.0_f64, 0.0_f64);
+    for _ in 0..fbm.octaves {
+        let (mut lx, mut lz) = ((f64::MAX, f64::MIN), (f64::MAX, f64::MIN));
+        for &(a, b) in &corners {
+            lx = (lx.0.min(a), lx.1.max(a));
+            lz = (lz.0.min(b), lz.1.max(b));
+        }
+        // The f32 walk's rounding: far below 1e-5 of |q| after 12 octaves.
+        let reach = lx.0.abs().max(lx.1.abs()).max(lz.0.abs()).max(lz.1.abs());
+        let margin = 1e-4 + 1e-5 * reach;
+        let (v, g) = octave_box_bounds(
+            (lx.0 - margin, lx.1 + margin),
+            (lz.0 - margin, lz.1 + margin),
+        );
+        top += amplitude * v;
+        slope += amplitude * frequency * g;
+        amplitude *= f64::from(fbm.gain);
+        frequency *= f64::from(fbm.lacunarity);
+        corners = corners.map(|(a, b)| (m00 * a + m01 * b, m10 * a + m11 * b));
+    }
+    let top = (f64::from(terrain.base()) + top) as f32 + HEIGHT_MARGIN;
+    let slope = (slope * (1.0 + 1e-5)) as f32;
+    (
+        top.min(terrain.max_height() + HEIGHT_MARGIN),
+        slope.min(terrain.lipschitz()),
+    )
+}
