@@ -24,13 +24,16 @@ fn both_sources_render_with_sky_ground_and_shadows() {
 }
 
 #[test]
-fn every_march_renders_and_bisection_takes_fewer_steps() {
+fn every_march_renders_and_the_local_bounds_take_the_fewest_steps() {
+    // The bounded march with the local bounds (the packet path) steps fewer times than
+    // bisection's long steps and the talk's overshooting ones (13.2, 23.8, 16.3 per pixel).
     let bounded = small(&["--march", "bounded"]);
     let bisection = small(&["--march", "bisection"]);
     let talk = small(&["--march", "talk"]);
     let mean = |s: &serde_json::Value| s["steps_mean"].as_f64().unwrap();
-    assert!(mean(&bisection) < mean(&bounded));
-    assert!(mean(&talk) < mean(&bounded));
+    assert!(mean(&bounded) < mean(&bisection));
+    assert!(mean(&bounded) < mean(&talk));
+    assert_eq!(counter(&bounded, "step_limits"), 0);
     assert_eq!(counter(&bounded, "nonfinite_pixels"), 0);
 }
 

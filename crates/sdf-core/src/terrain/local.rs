@@ -46,11 +46,8 @@ use super::{FbmTerrain, HeightField};
 /// Most lattice cells an octave's box may cross before the octave takes its global bounds.
 pub const CELL_LIMIT: usize = 16;
 
-/// Most tiles or blocks [`LocalBounds::clear_ahead`] walks through in one call.
+/// Most tiles [`LocalBounds::clear_ahead`] walks through in one call.
 pub const SKIP_TILES: usize = 16;
-
-/// Tiles per side of the walk's blocks (a block's height bound is the largest of its tiles').
-pub const COARSE: usize = 4;
 
 /// Added to every tile's height bound: far more than the float rounding of the octave sum.
 pub const HEIGHT_MARGIN: f32 = 1e-4;
@@ -80,10 +77,6 @@ pub struct LocalBounds {
     tops: Vec<f32>,
     /// The terrain's highest ground ([`HeightField::max_height`]).
     top: f32,
-    /// Blocks of `COARSE × COARSE` tiles per row.
-    nbx: usize,
-    /// Each block's height bound (infinite for a block the grid does not fill).
-    block_tops: Vec<f32>,
     tiles: Vec<Tile>,
 }
 
@@ -194,23 +187,7 @@ impl LocalBounds {
                 tiles.push(Tile { top, inv_slope });
             }
         }
-        let (nbx, nbz) = (nx.div_ceil(COARSE), nz.div_ceil(COARSE));
-        let mut block_tops = vec![f32::NEG_INFINITY; nbx * nbz];
-        for (i, o) in own.iter().enumerate() {
-            let (ix, iz) = (i % nx, i / nx);
-            let b = &mut block_tops[(iz / COARSE) * nbx + ix / COARSE];
-            *b = b.max(o.0);
-        }
-        for bz in 0..nbz {
-            for bx in 0..nbx {
-                if (bx + 1) * COARSE > nx || (bz + 1) * COARSE > nz {
-                    block_tops[bz * nbx + bx] = f32::INFINITY;
-                }
-            }
-        }
         Some(LocalBounds {
-            nbx,
-            block_tops,
             tops: own.iter().map(|o| o.0).collect(),
             top: terrain.max_height(),
             terrain: *terrain,
@@ -320,53 +297,21 @@ impl LocalBounds {
         };
         let (mut ix, mut iz) = ((first % self.nx) as i64, (first / self.nx) as i64);
         let mut tc = t;
-        let c = COARSE as i64;
         for _ in 0..SKIP_TILES {
-            // A whole block of COARSE × COARSE tiles first, else the one tile.
-            let (bx, bz) = (ix / c, iz / c);
-            let block_top = self.block_tops[bz as usize * self.nbx + bx as usize];
-            let block = self.cross_box(ray, tc, t_max, block_top, (bx, bz), COARSE as f32);
-            if block == Cross::Far {
-                return f32::INFINITY;
-            }
-            if let Cross::Exit { t: exit, along_x } = block {
-                tc = exit;
-                // The tile past the block's edge; the other axis from the exit point, kept
-                // within the block's row (a tile off by rounding is left at once).
-                let inside = |v: f32, v0: f32, b: i64| {
-                    (((v - v0) * self.inv_tile).floor() as i64).clamp(b * c, b * c + c - 1)
-                };
-                if along_x {
-                    ix = if ray.step_x > 0 {
-                        (bx + 1) * c
-                    } else {
-                        bx * c - 1
-                    };
-                    iz = inside(ray.origin.z + ray.dir.z * tc, self.z0, bz);
-                } else {
-                    iz = if ray.step_z > 0 {
-                        (bz + 1) * c
-                    } else {
-                        bz * c - 1
-                    };
-                    ix = inside(ray.origin.x + ray.dir.x * tc, self.x0, bx);
+            let top = self.tops[iz as usize * self.nx + ix as usize];
+            match self.cross_tile(ray, tc, t_max, top, (ix, iz)) {
+                Cross::Blocked => break,
+                Cross::Descend(d) => {
+                    tc = d;
+                    break;
                 }
-            } else {
-                let top = self.tops[iz as usize * self.nx + ix as usize];
-                match self.cross_box(ray, tc, t_max, top, (ix, iz), 1.0) {
-                    Cross::Blocked => break,
-                    Cross::Descend(d) => {
-                        tc = d;
-                        break;
-                    }
-                    Cross::Far => return f32::INFINITY,
-                    Cross::Exit { t: exit, along_x } => {
-                        tc = exit;
-                        if along_x {
-                            ix += ray.step_x;
-                        } else {
-                            iz += ray.step_z;
-                        }
+                Cross::Far => return f32::INFINITY,
+                Cross::Exit { t: exit, along_x } => {
+                    tc = exit;
+                    if along_x {
+                        ix += ray.step_x;
+                    } else {
+                        iz += ray.step_z;
                     }
                 }
             }
@@ -377,28 +322,26 @@ impl LocalBounds {
         (tc - t).max(0.0)
     }
 
-    /// The ray from `tc` over the box `(ix, iz)` of `size` tiles with height bound `top`.
+    /// The ray from `tc` over the tile `(ix, iz)` with height bound `top`.
     #[inline]
-    fn cross_box(
+    fn cross_tile(
         &self,
         ray: &TileRay,
         tc: f32,
         t_max: f32,
         top: f32,
         (ix, iz): (i64, i64),
-        size: f32,
     ) -> Cross {
         let y = ray.origin.y + ray.dir.y * tc;
         if !(y > top) {
             return Cross::Blocked;
         }
-        // Where x and z reach the box's far edges.
-        let side = self.tile * size;
-        let tx = (self.x0 + (ix + ray.ahead_x) as f32 * side - ray.origin.x) * ray.inv_x;
-        let tz = (self.z0 + (iz + ray.ahead_z) as f32 * side - ray.origin.z) * ray.inv_z;
+        // Where x and z reach the tile's far edges.
+        let tx = (self.x0 + (ix + ray.ahead_x) as f32 * self.tile - ray.origin.x) * ray.inv_x;
+        let tz = (self.z0 + (iz + ray.ahead_z) as f32 * self.tile - ray.origin.z) * ray.inv_z;
         let exit = tx.min(tz).min(t_max);
         if ray.dir.y < 0.0 && ray.origin.y + ray.dir.y * exit <= top {
-            // Down to the box's bound inside the box.
+            // Down to the tile's bound inside the tile.
             return Cross::Descend(tc.max(tc + (y - top) / -ray.dir.y).min(exit));
         }
         if exit >= t_max {
@@ -412,16 +355,16 @@ impl LocalBounds {
     }
 }
 
-/// How a ray leaves a box of [`LocalBounds::clear_ahead`]'s walk.
+/// How a ray leaves a tile of [`LocalBounds::clear_ahead`]'s walk.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Cross {
-    /// It starts at or below the box's bound.
+    /// It starts at or below the tile's bound.
     Blocked,
-    /// It comes down to the bound inside the box, at this `t`.
+    /// It comes down to the bound inside the tile, at this `t`.
     Descend(f32),
     /// It stays above up to the far limit.
     Far,
-    /// It leaves the box above the bound at `t`, through an edge of constant x (`along_x`) or z.
+    /// It leaves the tile above the bound at `t`, through an edge of constant x (`along_x`) or z.
     Exit {
         /// Where it leaves.
         t: f32,

@@ -369,8 +369,8 @@ pub fn march_bounded_x8(
 /// [`march_bounded_x8`] with over-relaxed steps (Keinert et al. 2014): each step is `ω` times
 /// the bound; where the sphere at the new point and the one before it do not overlap (`d +
 /// d_prev < step`, always so when the new point is below the ground), the segment between is
-/// not known to be empty: the lane goes back to the safe step from the point before and
-/// marches on with `ω = 1`. A hit is only taken at a point whose segment is known empty, and a
+/// not known to be empty: the lane goes back to the safe step from the point before, takes
+/// one more safe step (`ω = 1`) and relaxes again. A hit is only taken at a point whose segment is known empty, and a
 /// miss only when the safe step passes `max_distance`. `ω = 1` is [`march_bounded_x8`] bit for
 /// bit; `ω > 1` ends on the same surface by the same test, at other steps (not bit-equal:
 /// `tests/tests/terrain_packets.rs` states the tolerance).
@@ -395,11 +395,12 @@ pub fn march_bounded_relaxed_x8(
 }
 
 /// [`march_bounded_relaxed_x8`] with each step's bound raised by the terrain's
-/// [`LocalBounds`] ([`LocalBounds::refine`]; `None`, or bounds of another terrain, is
-/// [`march_bounded_relaxed_x8`] bit for bit). Still a distance bound that never exceeds `y − h`,
-/// so the same hit test and the same overlap test hold; the steps are longer where the local
-/// height or slope is below the global one (not bit-equal: `tests/tests/terrain_local.rs`
-/// states the tolerance).
+/// [`LocalBounds`] ([`LocalBounds::refine`]), and each step at least the segment the ray is
+/// known to run above the tiles ([`LocalBounds::clear_ahead`], not relaxed). `None`, or bounds
+/// of another terrain, is [`march_bounded_relaxed_x8`] bit for bit. The raised bound never
+/// exceeds `y − h`, so the same hit test and the same overlap test hold; the steps are other
+/// ones (not bit-equal: `tests/tests/terrain_packets.rs` holds the frames to the plain ones,
+/// `tests/tests/terrain_local.rs` the bounds to the terrain).
 #[must_use]
 pub fn march_local_relaxed_x8(
     field: &FbmTerrain,

@@ -67,8 +67,9 @@ pub struct TerrainShader<'a> {
     /// How primary (and lake reflection) rays march the height field.
     pub method: TerrainMarch,
     /// Over-relaxation of the packet path's bounded primary march
-    /// ([`march_bounded_relaxed_x8`]); 1 is the plain march bit for bit. Default
-    /// [`TerrainShader::RELAXATION`]. The plain path (`accel::textbook()`, `shade`) ignores it.
+    /// ([`march_local_relaxed_x8`]); 1, with `local` false, is the plain march bit for bit.
+    /// Default [`TerrainShader::RELAXATION`]. The plain path (`accel::textbook()`, `shade`)
+    /// ignores it.
     pub relaxation: f32,
     /// Whether the packet path's bounded primary march uses the scene's
     /// [`TerrainScene::local_bounds`] ([`march_local_relaxed_x8`]); default true. With
@@ -78,9 +79,9 @@ pub struct TerrainShader<'a> {
 
 impl<'a> TerrainShader<'a> {
     /// The packet path's over-relaxation: with the local bounds and one safe step after a failed
-    /// overlap test, 1.5 took the fewest primary steps in the default frame (14.2 per pixel at
-    /// 320 × 180; 1.4: 14.9, 1.6: 14.9, 1.7: 17.2). Without local bounds 1.6 was best (35 %
-    /// fewer steps than 1; 1.2: 16 %, 1.4: 28 %, 1.8: 9 %, it fails the overlap test too often).
+    /// overlap test, 1.5 took the fewest primary steps (320 × 180, `--time 0`: 13.0 per pixel;
+    /// 1: 18.2, 1.3: 14.5, 1.4: 13.6, 1.6: 13.7, 1.7: 15.9). Without the local bounds 1.6 is
+    /// best (30.1 per pixel, 1: 46.5).
     pub const RELAXATION: f32 = 1.5;
 
     /// A shader for `scene` marching with `method`.
