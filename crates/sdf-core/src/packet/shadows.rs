@@ -95,10 +95,16 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     let mut out = [None; LANES];
     let mut starts = [None::<SoftShadowMarch>; LANES];
     let mut live = 0u32;
+    // Each live lane's ray and step rules; lanes without a march repeat the first live one.
+    // Each live lane's ray and reach; lanes without a march repeat the first live one. The
+    // other rules (k, the step bounds, the first `t`) depend on `k` and `rules` alone.
+    let (mut origins, mut dirs) = ([Vec3::ZERO; LANES], [Vec3::ZERO; LANES]);
+    let mut reach = [0.0_f32; LANES];
     for (i, q) in queries.iter().enumerate() {
         let Some(q) = q else { continue };
         match SoftShadowMarch::start(q.origin, q.dir, q.distance, k, method, rules) {
             Ok(m) => {
+                (origins[i], dirs[i], reach[i]) = (m.ray.origin, m.ray.dir, m.reach);
                 starts[i] = Some(m);
                 live |= 1 << i;
             }
@@ -108,17 +114,20 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     let Some(any) = starts.iter().flatten().next().copied() else {
         return out;
     };
-    let m: [SoftShadowMarch; LANES] = std::array::from_fn(|i| starts[i].unwrap_or(any));
-    let lanes = |f: &dyn Fn(&SoftShadowMarch) -> f32| {
-        F8::from(std::array::from_fn::<f32, LANES, _>(|i| f(&m[i])))
-    };
-    let o = Vec3x8::from_lanes(&std::array::from_fn(|i| m[i].ray.origin));
-    let d = Vec3x8::from_lanes(&std::array::from_fn(|i| m[i].ray.dir));
-    let reach = lanes(&|m| m.reach);
-    let kk = lanes(&|m| m.k);
-    let min_step = lanes(&|m| m.min_step);
-    let max_step = lanes(&|m| m.max_step);
-    let mut t = lanes(&|m| m.t);
+    let first = live.trailing_zeros() as usize;
+    for i in (0..LANES).filter(|i| live & (1 << i) == 0) {
+        (origins[i], dirs[i], reach[i]) = (origins[first], dirs[first], reach[first]);
+    }
+    let mut o = Vec3x8::from_lanes(&origins);
+    let mut d = Vec3x8::from_lanes(&dirs);
+    let reach = F8::from(reach);
+    let (kk, min_step, max_step) = (
+        F8::splat(any.k),
+        F8::splat(any.min_step),
+        F8::splat(any.max_step),
+    );
+    let mut t = F8::splat(any.t);
+    let mut followed = live;
     let mut res = F8::ONE;
     let mut ph = F8::ZERO;
     let mut ps = F8::ZERO;
@@ -154,6 +163,10 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
                 break;
             }
         }
+        if live != followed {
+            follow_live(live, &mut o, &mut d, &mut t);
+            followed = live;
+        }
         // Where every live lane's point has the floor nearer than all else, the field is
         // the floor's bit for bit (`Sdf::floor_alone_x8`): the plane stands in for the scene.
         let at = o + d * t;
@@ -177,7 +190,7 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
         if live == 0 {
             break;
         }
-        let classic = kk * h / t;
+        let classic = || kk * h / t;
         let estimate = if improved {
             // closest_approach(h, ph, s), then k·d / (t - y) where it applies.
             let s = ps;
@@ -193,9 +206,16 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
                 & d2.cmp_gt(zero)
                 & d2.cmp_lt(F8::splat(f32::INFINITY))
                 & (t - y).cmp_gt(zero);
-            fine.blend(kk * d2.sqrt() / (t - y), classic)
+            let closest = kk * d2.sqrt() / (t - y);
+            // The classic estimate only where a live lane needs it (dead lanes' `res` is
+            // never read).
+            if fine.move_mask() as u32 & live == live {
+                closest
+            } else {
+                fine.blend(closest, classic())
+            }
         } else {
-            classic
+            classic()
         };
         res = res.fast_min(estimate);
         let gone = res.cmp_lt(blocked).move_mask() as u32 & live;
@@ -209,8 +229,7 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
         t += st;
     }
     for i in 0..LANES {
-        if starts[i].is_some() {
-            let mut m = m[i];
+        if let Some(mut m) = starts[i] {
             m.res = res_final[i];
             m.steps = steps[i];
             m.outcome = outcome[i];
@@ -218,6 +237,29 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
         }
     }
     out
+}
+
+/// Point the lanes outside `live` (not zero) at the first live lane's ray and position, so
+/// that from here on they evaluate where it does (steps depend on the distance alone, so they
+/// stay with it). A stopped lane left where it was, e.g. inside the occluder it hit, would
+/// keep the scene from skipping that occluder ([`Sdf::distance_x8`]) for the live lanes.
+fn follow_live(live: u32, o: &mut Vec3x8, d: &mut Vec3x8, t: &mut F8) {
+    let j = live.trailing_zeros() as usize;
+    let keep = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+        f32::from_bits(if live & (1 << i) != 0 { u32::MAX } else { 0 })
+    }));
+    let pick = |v: F8| keep.blend(v, F8::splat(v.to_array()[j.min(LANES - 1)]));
+    *o = Vec3x8 {
+        x: pick(o.x),
+        y: pick(o.y),
+        z: pick(o.z),
+    };
+    *d = Vec3x8 {
+        x: pick(d.x),
+        y: pick(d.y),
+        z: pick(d.z),
+    };
+    *t = pick(*t);
 }
 
 #[cfg(test)]
