@@ -15,6 +15,7 @@ use crate::primitives::{sd_capped_cylinder, sd_plane, sd_round_box, sd_sphere, s
 use crate::procedural::{Procedural, ProceduralKind};
 use crate::scene::{Effects, Light, Material, Scene, ShadingModel, Shadows};
 use crate::sdf::{MaterialId, Sample, Sdf};
+use wide::{CmpGt, CmpLt};
 
 /// Five objects (ids 2..=6) on a floor (id 1).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -42,15 +43,24 @@ impl MaterialsScene {
         Vec3::new(0.85, 0.85, 0.85),
     ];
 
+    /// Half the extent of each object's box around its centre.
+    const HALF_EXTENTS: [Vec3; 5] = [
+        Vec3::splat(0.7),
+        Vec3::splat(0.5),
+        Vec3::new(0.5, 0.75, 0.5),
+        Vec3::new(0.8, 0.25, 0.8),
+        Vec3::splat(0.7),
+    ];
+
     /// A box around each object (its extent plus 0.01): the layout's parts.
     pub const PARTS: [Aabb; 5] = {
-        let (c, m) = (Self::CENTRES, 0.01);
+        let (c, h, m) = (Self::CENTRES, Self::HALF_EXTENTS, 0.01);
         [
-            Aabb::around(c[0], Vec3::splat(0.7), m),
-            Aabb::around(c[1], Vec3::splat(0.5), m),
-            Aabb::around(c[2], Vec3::new(0.5, 0.75, 0.5), m),
-            Aabb::around(c[3], Vec3::new(0.8, 0.25, 0.8), m),
-            Aabb::around(c[4], Vec3::splat(0.7), m),
+            Aabb::around(c[0], h[0], m),
+            Aabb::around(c[1], h[1], m),
+            Aabb::around(c[2], h[2], m),
+            Aabb::around(c[3], h[3], m),
+            Aabb::around(c[4], h[4], m),
         ]
     };
 
@@ -152,15 +162,29 @@ impl Sdf for MaterialsScene {
 
     const SIMD: bool = true;
 
+    /// `sample`'s chain of unions on distances: `x.fast_min(d)` keeps `d` where `x` is not
+    /// strictly nearer, NaN and signed zeros included, as `Sample::union` does. Each object is
+    /// skipped where every lane is nearer to what came before it than to the object's box
+    /// ([`visit_x8`]).
     #[inline]
     fn distance_x8(&self, p: Vec3x8) -> F8 {
-        let c = Self::CENTRES;
-        sd_plane_x8(p, 0.0)
-            .fast_min(sd_sphere_x8(p - c[0], 0.7))
-            .fast_min(sd_round_box_x8(p - c[1], Vec3::splat(0.5), 0.1))
-            .fast_min(sd_capped_cylinder_x8(p - c[2], 0.5, 0.75))
-            .fast_min(sd_torus_x8(p - c[3], 0.55, 0.25))
-            .fast_min(sd_sphere_x8(p - c[4], 0.7))
+        let take = |d: &mut F8, _: &mut (), x: F8, _: MaterialId| *d = x.fast_min(*d);
+        objects_x8(p, sd_plane_x8(p, 0.0), (), take).0
+    }
+
+    /// `sample`'s chain of unions in SIMD lanes, a later object winning only where it is
+    /// strictly nearer; an object skipped where every lane is nearer to what came before
+    /// (it would win nowhere).
+    #[inline]
+    fn material_x8(&self, p: Vec3x8) -> [MaterialId; 8] {
+        let take = |d: &mut F8, id: &mut F8, x: F8, which: MaterialId| {
+            let nearer = x.cmp_lt(*d);
+            *d = nearer.blend(x, *d);
+            *id = nearer.blend(F8::splat(f32::from(which)), *id);
+        };
+        let floor = F8::splat(f32::from(Self::FLOOR));
+        let (_, id) = objects_x8(p, sd_plane_x8(p, 0.0), floor, take);
+        id.to_array().map(|x| x as MaterialId)
     }
 
     /// Every object is exact and inside the layout's box: where the floor is nearer than
@@ -182,17 +206,76 @@ impl Sdf for MaterialsScene {
     /// The floor `y = 0` and the box around the five objects.
     #[inline]
     fn layout(&self) -> Option<Layout> {
-        let c = Self::CENTRES;
-        let around = |c: Vec3, h: Vec3| Aabb::new(c - h, c + h);
-        let bounds = around(c[0], Vec3::splat(0.7))
-            .union(around(c[1], Vec3::splat(0.5)))
-            .union(around(c[2], Vec3::new(0.5, 0.75, 0.5)))
-            .union(around(c[3], Vec3::new(0.8, 0.25, 0.8)))
-            .union(around(c[4], Vec3::splat(0.7)));
+        let (c, h) = (Self::CENTRES, Self::HALF_EXTENTS);
+        let around = |i: usize| Aabb::new(c[i] - h[i], c[i] + h[i]);
+        let bounds = around(0)
+            .union(around(1))
+            .union(around(2))
+            .union(around(3))
+            .union(around(4));
         Some(Layout {
             floor: Some(0.0),
             bounds: bounds.grown(0.01),
         })
+    }
+}
+
+/// How far outside an object's box (`centre ± half`) a point must lie before
+/// [`visit_x8`] skips the object: well past the rounding of its distance.
+const SKIP_MARGIN: f32 = 0.01;
+
+/// The five objects of [`MaterialsScene`] in `sample`'s order, each handed to `take` (with
+/// the running distance `d`, the caller's state `e` and the object's material id) through
+/// [`visit_x8`].
+#[inline(always)]
+fn objects_x8<E>(
+    p: Vec3x8,
+    mut d: F8,
+    mut e: E,
+    mut take: impl FnMut(&mut F8, &mut E, F8, MaterialId),
+) -> (F8, E) {
+    let (c, h) = (MaterialsScene::CENTRES, MaterialsScene::HALF_EXTENTS);
+    let t = &mut take;
+    visit_x8(&mut d, &mut e, p - c[0], h[0], 2, t, |q| {
+        sd_sphere_x8(q, 0.7)
+    });
+    visit_x8(&mut d, &mut e, p - c[1], h[1], 3, t, |q| {
+        sd_round_box_x8(q, Vec3::splat(0.5), 0.1)
+    });
+    visit_x8(&mut d, &mut e, p - c[2], h[2], 4, t, |q| {
+        sd_capped_cylinder_x8(q, 0.5, 0.75)
+    });
+    visit_x8(&mut d, &mut e, p - c[3], h[3], 5, t, |q| {
+        sd_torus_x8(q, 0.55, 0.25)
+    });
+    visit_x8(&mut d, &mut e, p - c[4], h[4], 6, t, |q| {
+        sd_sphere_x8(q, 0.7)
+    });
+    (d, e)
+}
+
+/// `take(d, e, object(q), id)` for an exact object inside the box `±half` around `q`'s
+/// origin, unless every lane's `d` is below the box's slab distance along x,
+/// `|q.x| - half.x - SKIP_MARGIN`. That is at most the box's distance (negative inside),
+/// which is at most an exact object's inside it: there the object is farther than `d` in
+/// every lane, a union with it changes nothing, and it is not evaluated. Where `d` or `q`
+/// is not finite (a NaN `q.y` makes `d` NaN) the comparison is false: the object is
+/// evaluated, so those lanes get what the chain without skipping gives them.
+#[inline(always)]
+fn visit_x8<E, T: FnMut(&mut F8, &mut E, F8, MaterialId)>(
+    d: &mut F8,
+    e: &mut E,
+    q: Vec3x8,
+    half: Vec3,
+    id: MaterialId,
+    take: &mut T,
+    object: impl FnOnce(Vec3x8) -> F8,
+) {
+    // (`q.z · 0` is ±0 for finite `q.z`, NaN otherwise: a lane with a non-finite `q.z`
+    // keeps the object, as one with a NaN `q.x` or `d` does.)
+    let slab = q.x.abs() - F8::splat(half.x + SKIP_MARGIN) + q.z * F8::ZERO;
+    if slab.cmp_gt(*d).move_mask() != 0xff {
+        take(d, e, object(q), id);
     }
 }
 
@@ -234,5 +317,79 @@ mod packet_tests {
             assert_eq!(bad, None);
             assert!(claimed > 2000 && claimed < 24_000, "{claimed}");
         }
+    }
+}
+
+#[cfg(test)]
+mod skip_tests {
+    use super::*;
+    use crate::packet::LANES;
+
+    /// The chain without skipping.
+    fn unskipped_x8(p: Vec3x8) -> F8 {
+        let c = MaterialsScene::CENTRES;
+        let objects = [
+            sd_sphere_x8(p - c[0], 0.7),
+            sd_round_box_x8(p - c[1], Vec3::splat(0.5), 0.1),
+            sd_capped_cylinder_x8(p - c[2], 0.5, 0.75),
+            sd_torus_x8(p - c[3], 0.55, 0.25),
+            sd_sphere_x8(p - c[4], 0.7),
+        ];
+        objects
+            .into_iter()
+            .fold(sd_plane_x8(p, 0.0), |d, x| x.fast_min(d))
+    }
+
+    #[test]
+    fn skipping_objects_changes_no_lane() {
+        // Packets of eight nearby points (as rays of a span give them, so that objects are
+        // skipped), near and far from the objects, some with a NaN or infinite lane: each
+        // lane equals `sample`, NaN, infinities and signed zeros included.
+        let mut s = 7u32;
+        let mut rnd = || {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (s >> 8) as f32 / (1 << 24) as f32
+        };
+        let specials = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1e30, -0.0];
+        let mut skipped = 0;
+        for round in 0..40_000 {
+            let centre = Vec3::new(rnd() * 10.0 - 5.0, rnd() * 3.0 - 0.2, rnd() * 5.0 - 2.5);
+            let spread = [0.001, 0.05, 0.4][round % 3];
+            let mut p: [Vec3; LANES] =
+                std::array::from_fn(|_| centre + (Vec3::new(rnd(), rnd(), rnd()) - 0.5) * spread);
+            if round % 7 == 0 {
+                let v = specials[(round / 7) % specials.len()];
+                p[round % LANES][(round / 3) % 3] = v;
+            }
+            let v = Vec3x8::from_lanes(&p);
+            let (d, m) = (MaterialsScene.distance_x8(v), MaterialsScene.material_x8(v));
+            let unskipped = unskipped_x8(v).to_array();
+            for i in 0..LANES {
+                let (got, want) = (d.to_array()[i], MaterialsScene.sample(p[i]));
+                let same =
+                    |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+                assert!(
+                    same(got, unskipped[i]),
+                    "{:?}: {got} against {}",
+                    p[i],
+                    unskipped[i]
+                );
+                if p[i].is_finite() {
+                    // (The packet primitives treat a NaN coordinate their own way.)
+                    assert!(
+                        same(got, want.distance),
+                        "{:?}: {got} against {}",
+                        p[i],
+                        want.distance
+                    );
+                    assert_eq!(m[i], want.material, "{:?}", p[i]);
+                }
+            }
+            // Some packets really skip: every lane nearer to the floor than to the last
+            // sphere's box along x.
+            let far = p.iter().all(|q| (q.x - 3.0).abs() - 0.71 > q.y);
+            skipped += usize::from(far);
+        }
+        assert!(skipped > 5000, "{skipped}");
     }
 }
