@@ -364,25 +364,89 @@ impl Procedural {
     #[must_use]
     pub fn surface(&self, p: Vec3, n: Vec3) -> Surface {
         let q = (p - self.origin) * self.scale;
-        let bumped = self.bumped_x8(p, n);
+        let noise = self.noise_points(q).map(
+            |(x, octaves)| {
+                if octaves > 0 {
+                    fbm3(x, octaves)
+                } else {
+                    0.0
+                }
+            },
+        );
+        self.surface_from(p, n, q, noise, self.bumped_x8(p, n))
+    }
+
+    /// [`Procedural::surface`] at eight points, each lane's bit for bit: the pattern's noise
+    /// (wood's two fbm, marble's and brushed metal's one) of the eight points in the lanes of
+    /// one [`fbm3_x8`] each. `None` under [`textbook`] (the plain function then).
+    #[must_use]
+    pub fn surfaces_x8(&self, p: &[Vec3; 8], n: &[Vec3; 8]) -> Option<[Surface; 8]> {
+        if textbook() {
+            return None;
+        }
+        let q = p.map(|p| (p - self.origin) * self.scale);
+        let at = q.map(|q| self.noise_points(q));
+        let mut noise = [[0.0_f32; 2]; 8];
+        for j in 0..2 {
+            let octaves = at[0][j].1;
+            if octaves > 0 {
+                let x = Vec3x8::from_lanes(&std::array::from_fn(|i| at[i][j].0));
+                for (v, f) in noise.iter_mut().zip(fbm3_x8(x, octaves).to_array()) {
+                    v[j] = f;
+                }
+            }
+        }
+        Some(std::array::from_fn(|i| {
+            self.surface_from(p[i], n[i], q[i], noise[i], self.bumped_x8(p[i], n[i]))
+        }))
+    }
+
+    /// Where the pattern at `q` (pattern space) samples [`fbm3`], and with how many octaves
+    /// (0: not at all): wood's rings and grain, marble's turbulence, brushed metal's
+    /// streaks; plastic and leather (its grain is the bump's) none.
+    #[inline]
+    fn noise_points(&self, q: Vec3) -> [(Vec3, u32); 2] {
+        let none = (Vec3::ZERO, 0);
+        match self.kind {
+            ProceduralKind::Wood => [
+                (q * 2.0, PATTERN_OCTAVES),
+                (Vec3::new(q.x * 3.0, q.y * 40.0, q.z * 3.0), 2),
+            ],
+            ProceduralKind::Marble => [(q, PATTERN_OCTAVES), none],
+            ProceduralKind::BrushedMetal => [(Vec3::new(q.x, q.y * 60.0, q.z * 60.0), 3), none],
+            ProceduralKind::Plastic | ProceduralKind::Leather => [none, none],
+        }
+    }
+
+    /// The surface at `p` (`q` in pattern space) with geometric normal `n`, given the noise
+    /// at [`Procedural::noise_points`] and [`Procedural::bumped_x8`]'s answer.
+    #[inline]
+    fn surface_from(
+        &self,
+        p: Vec3,
+        n: Vec3,
+        q: Vec3,
+        noise: [f32; 2],
+        bumped: Option<(f32, Vec3)>,
+    ) -> Surface {
         let (albedo, roughness, metallic): (Vec3, f32, f32) = match self.kind {
             ProceduralKind::Wood => {
-                let r = Vec3::new(q.x, 0.0, q.z).length() + 0.12 * fbm3(q * 2.0, PATTERN_OCTAVES);
+                let r = Vec3::new(q.x, 0.0, q.z).length() + 0.12 * noise[0];
                 let ring = wood_ring(r, WOOD_RINGS).powi(3);
-                let grain = 0.5 + 0.5 * fbm3(Vec3::new(q.x * 3.0, q.y * 40.0, q.z * 3.0), 2);
+                let grain = 0.5 + 0.5 * noise[1];
                 let light = Vec3::new(0.62, 0.40, 0.20);
                 let dark = Vec3::new(0.30, 0.16, 0.07);
                 let albedo = light.lerp(dark, ring) * (0.9 + 0.1 * grain);
                 (albedo, 0.55 + 0.15 * ring, 0.0)
             }
             ProceduralKind::Marble => {
-                let v = 0.5 + 0.5 * (4.0 * q.x + 6.0 * fbm3(q, PATTERN_OCTAVES)).sin();
+                let v = 0.5 + 0.5 * (4.0 * q.x + 6.0 * noise[0]).sin();
                 let vein = Vec3::new(0.22, 0.22, 0.26);
                 let white = Vec3::new(0.92, 0.91, 0.88);
                 (vein.lerp(white, v.max(0.0).powf(0.35)), 0.18, 0.0)
             }
             ProceduralKind::BrushedMetal => {
-                let s = fbm3(Vec3::new(q.x, q.y * 60.0, q.z * 60.0), 3);
+                let s = noise[0];
                 let albedo = Vec3::new(0.91, 0.92, 0.92) * (0.95 + 0.05 * s);
                 (albedo, 0.38 + 0.2 * s, 1.0)
             }
@@ -524,6 +588,52 @@ mod tests {
             assert_eq!(flat.bumped_x8(Vec3::ONE, Vec3::Y), None);
         }
         assert_eq!(checked, 6 * 400);
+    }
+
+    #[test]
+    fn patterns_in_lanes_equal_the_plain_surface_bit_for_bit() {
+        let bits = |s: &Surface| {
+            let v = |v: Vec3| v.to_array().map(f32::to_bits);
+            (
+                v(s.albedo),
+                s.roughness.to_bits(),
+                s.metallic.to_bits(),
+                v(s.normal),
+            )
+        };
+        // Near and far from the pattern's origin (where `fbm3_x8` goes lane by lane), with
+        // and without a bump; one packet with NaN and infinite lanes.
+        let far = all().map(|m| Procedural {
+            origin: Vec3::new(3e5, -2e4, 7.0),
+            bump: 0.0,
+            ..m
+        });
+        let points: Vec<(Vec3, Vec3)> = points().collect();
+        let mut packets: Vec<[(Vec3, Vec3); 8]> = points
+            .chunks_exact(8)
+            .map(|c| std::array::from_fn(|i| c[i]))
+            .collect();
+        let mut odd = packets[3];
+        for (i, v) in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1e30]
+            .iter()
+            .enumerate()
+        {
+            odd[2 * i].0[i % 3] = *v;
+        }
+        packets.push(odd);
+        let mut checked = 0;
+        for m in all().chain(far) {
+            for packet in &packets {
+                let (p, n) = (packet.map(|x| x.0), packet.map(|x| x.1));
+                let lanes = m.surfaces_x8(&p, &n).expect("not textbook");
+                for i in 0..8 {
+                    let want = m.surface(p[i], n[i]);
+                    assert_eq!(bits(&lanes[i]), bits(&want), "{:?} {}", m.kind, p[i]);
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 10 * 51 * 8);
     }
 
     #[test]

@@ -174,15 +174,7 @@ impl<S: Sdf> SceneShader<'_, S> {
             // Each lit lane's material and shading normal: a procedural lane's pattern is
             // evaluated here, once (counted where its colour is summed).
             let mut applied: [Option<Material>; LANES] = [None; LANES];
-            for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
-                if scene.material(materials[i]).procedural.is_some() {
-                    let mut uncounted = Counters::default();
-                    let (m, n) =
-                        self.patterned(points[i], normals[i], materials[i], &mut uncounted);
-                    lit_normals[i] = n;
-                    applied[i] = Some(*m);
-                }
-            }
+            self.patterned_span(&points, &materials, lit, &mut lit_normals, &mut applied);
             let mats: [&Material; LANES] = std::array::from_fn(|i| {
                 applied[i]
                     .as_ref()
@@ -272,6 +264,55 @@ impl<S: Sdf> SceneShader<'_, S> {
                 };
                 self.radiance_from(&rays[i], Some((r, n, id)), vis, c)
             };
+        }
+    }
+
+    /// `patterned` of the lit lanes with a procedural material: `normals` (the geometric
+    /// ones) become the shading normals and `applied` holds the patterned materials. The
+    /// lanes on one material take its pattern eight at once (`Procedural::surfaces_x8`, each
+    /// lane's bit for bit); a lane alone on its material, or under [`textbook`], the plain
+    /// way (uncounted here: counted where its colour is summed).
+    fn patterned_span(
+        &self,
+        points: &[Vec3; LANES],
+        materials: &[u16; LANES],
+        lit: u32,
+        normals: &mut [Vec3; LANES],
+        applied: &mut [Option<Material>; LANES],
+    ) {
+        let scene = self.scene;
+        let mut todo = lit;
+        while todo != 0 {
+            let i = todo.trailing_zeros() as usize;
+            let id = materials[i];
+            let same = (0..LANES)
+                .filter(|&j| todo & (1 << j) != 0 && materials[j] == id)
+                .fold(0u32, |m, j| m | 1 << j);
+            todo &= !same;
+            let m = scene.material(id);
+            let Some(pattern) = m.procedural else {
+                continue;
+            };
+            let pick = |j: usize| if same & (1 << j) != 0 { j } else { i };
+            let p = std::array::from_fn(|j| points[pick(j)]);
+            let n = std::array::from_fn(|j| normals[pick(j)]);
+            let lanes = (same.count_ones() > 1).then(|| pattern.surfaces_x8(&p, &n));
+            match lanes.flatten() {
+                Some(surfaces) => {
+                    for j in (0..LANES).filter(|j| same & (1 << j) != 0) {
+                        normals[j] = surfaces[j].normal;
+                        applied[j] = Some(surfaces[j].apply(m));
+                    }
+                }
+                None => {
+                    for j in (0..LANES).filter(|j| same & (1 << j) != 0) {
+                        let mut uncounted = Counters::default();
+                        let (m, n) = self.patterned(points[j], normals[j], id, &mut uncounted);
+                        normals[j] = n;
+                        applied[j] = Some(*m);
+                    }
+                }
+            }
         }
     }
 
