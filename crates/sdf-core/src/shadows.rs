@@ -336,6 +336,18 @@ impl SoftShadowMarch {
         rules: &SoftShadowSettings,
     ) -> Result<SoftShadowMarch, ShadowRay> {
         let (ray, reach) = shadow_ray(origin, to_light, light_distance, f32::MAX)?;
+        Ok(Self::along(ray, reach, k, method, rules))
+    }
+
+    /// The march along `ray` up to `reach`, as [`SoftShadowMarch::start`] sets it up once it
+    /// has them.
+    pub(crate) fn along(
+        ray: Ray,
+        reach: f32,
+        k: f32,
+        method: Penumbra,
+        rules: &SoftShadowSettings,
+    ) -> SoftShadowMarch {
         let k = if k > 0.0 && k.is_finite() { k } else { HARD_K };
         let t_min = if rules.t_min > 0.0 && rules.t_min.is_finite() {
             rules.t_min
@@ -347,7 +359,7 @@ impl SoftShadowMarch {
         } else {
             1e-4
         };
-        Ok(SoftShadowMarch {
+        SoftShadowMarch {
             ray,
             reach,
             k,
@@ -361,7 +373,7 @@ impl SoftShadowMarch {
             steps: 0,
             outcome: Outcome::StepLimit,
             done: false,
-        })
+        }
     }
 
     /// Where the next distance is needed, or `None` when the march is over (at most

@@ -93,40 +93,24 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     rules: &SoftShadowSettings,
 ) -> [Option<ShadowRay>; LANES] {
     let mut out = [None; LANES];
-    let mut starts = [None::<SoftShadowMarch>; LANES];
-    let mut live = 0u32;
-    // Each live lane's ray and step rules; lanes without a march repeat the first live one.
-    // Each live lane's ray and reach; lanes without a march repeat the first live one. The
-    // other rules (k, the step bounds, the first `t`) depend on `k` and `rules` alone.
-    let (mut origins, mut dirs) = ([Vec3::ZERO; LANES], [Vec3::ZERO; LANES]);
-    let mut reach = [0.0_f32; LANES];
-    for (i, q) in queries.iter().enumerate() {
-        let Some(q) = q else { continue };
-        match SoftShadowMarch::start(q.origin, q.dir, q.distance, k, method, rules) {
-            Ok(m) => {
-                (origins[i], dirs[i], reach[i]) = (m.ray.origin, m.ray.dir, m.reach);
-                starts[i] = Some(m);
-                live |= 1 << i;
-            }
-            Err(done) => out[i] = Some(done),
-        }
-    }
-    let Some(any) = starts.iter().flatten().next().copied() else {
+    // `SoftShadowMarch::start` of every lane at once: each live lane's ray and reach; lanes
+    // without a march repeat the first live one. The other rules (k, the step bounds, the
+    // first `t`) depend on `k` and `rules` alone.
+    let Some((mut live, mut o, mut d, reach)) = starts_x8(queries, &mut out) else {
         return out;
     };
-    let first = live.trailing_zeros() as usize;
-    for i in (0..LANES).filter(|i| live & (1 << i) == 0) {
-        (origins[i], dirs[i], reach[i]) = (origins[first], dirs[first], reach[first]);
-    }
-    let mut o = Vec3x8::from_lanes(&origins);
-    let mut d = Vec3x8::from_lanes(&dirs);
-    let reach = F8::from(reach);
+    let axis = Ray {
+        origin: Vec3::ZERO,
+        dir: Vec3::Y,
+    };
+    let any = SoftShadowMarch::along(axis, 1.0, k, method, rules);
     let (kk, min_step, max_step) = (
         F8::splat(any.k),
         F8::splat(any.min_step),
         F8::splat(any.max_step),
     );
     let mut t = F8::splat(any.t);
+    let started = live;
     let mut followed = live;
     let mut res = F8::ONE;
     let mut ph = F8::ZERO;
@@ -175,7 +159,8 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
             _ => sdf.distance_x8(at),
         };
         step += 1;
-        let nan = h.cmp_ne(h).move_mask() as u32 & live;
+        // (`!cmp_eq`: `cmp_ne` is the ordered comparison with AVX, false for NaN.)
+        let nan = (!h.cmp_eq(h)).move_mask() as u32 & live;
         if nan != 0 {
             finish(nan, Outcome::Invalid, res, &mut live, step);
         }
@@ -228,8 +213,9 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
         has_prev = F8::from(f32::from_bits(u32::MAX));
         t += st;
     }
-    for i in 0..LANES {
-        if let Some(mut m) = starts[i] {
+    for i in (0..LANES).filter(|i| started & (1 << i) != 0) {
+        {
+            let mut m = any;
             m.res = res_final[i];
             m.steps = steps[i];
             m.outcome = outcome[i];
@@ -237,6 +223,66 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
         }
     }
     out
+}
+
+/// [`shadow_ray`] of up to eight queries in SIMD lanes, each lane's bit for bit (the same
+/// finiteness tests, glam's length and division): the live lanes, their origins, unit
+/// directions and reaches, lanes without a march repeating the first live one; the answers
+/// of the lanes that need no march go to `out`. `None` when no lane marches.
+fn starts_x8(
+    queries: &[Option<ShadowQuery>; LANES],
+    out: &mut [Option<ShadowRay>; LANES],
+) -> Option<(u32, Vec3x8, Vec3x8, F8)> {
+    let first = queries.iter().flatten().next().copied()?;
+    let q = queries.map(|q| q.unwrap_or(first));
+    let o = Vec3x8::from_lanes(&q.map(|q| q.origin));
+    let dir = Vec3x8::from_lanes(&q.map(|q| q.dir));
+    let distance = F8::from(q.map(|q| q.distance));
+    let zero = F8::ZERO;
+    // `x - x` is 0 exactly for finite `x`, NaN otherwise.
+    let finite = |v: F8| (v - v).cmp_eq(zero);
+    let len = dir.length();
+    let valid = finite(o.x)
+        & finite(o.y)
+        & finite(o.z)
+        & finite(dir.x)
+        & finite(dir.y)
+        & finite(dir.z)
+        & len.cmp_gt(F8::splat(1e-20))
+        & finite(len);
+    // (Not `cmp_ne`: with AVX it is the ordered comparison, false for NaN.)
+    let given = distance.cmp_eq(distance) & !distance.cmp_eq(F8::splat(f32::INFINITY));
+    let reach = given.blend(distance, F8::splat(f32::MAX));
+    let marches = valid & reach.cmp_gt(zero);
+    let (valid, marches) = (valid.move_mask() as u32, marches.move_mask() as u32);
+    for (i, (slot, query)) in out.iter_mut().zip(queries).enumerate() {
+        if query.is_some() && marches & (1 << i) == 0 {
+            *slot = Some(if valid & (1 << i) == 0 {
+                ShadowRay {
+                    outcome: Outcome::Invalid,
+                    ..ShadowRay::LIT
+                }
+            } else {
+                ShadowRay::LIT
+            });
+        }
+    }
+    let live = queries
+        .iter()
+        .enumerate()
+        .filter(|(i, q)| q.is_some() && marches & (1 << i) != 0)
+        .fold(0u32, |m, (i, _)| m | 1 << i);
+    if live == 0 {
+        return None;
+    }
+    let d = Vec3x8 {
+        x: dir.x / len,
+        y: dir.y / len,
+        z: dir.z / len,
+    };
+    let (mut o, mut d, mut reach) = (o, d, reach);
+    follow_live(live, &mut o, &mut d, &mut reach);
+    Some((live, o, d, reach))
 }
 
 /// Point the lanes outside `live` (not zero) at the first live lane's ray and position, so
@@ -289,6 +335,81 @@ mod tests {
                 distance,
             })
         })
+    }
+
+    #[test]
+    fn soft_shadows_of_odd_queries_equal_the_scalar_ones() {
+        // Rays that need no march (not finite, no direction, the light at the origin) next
+        // to ones that do, unnormalised directions and NaN or infinite distances among them.
+        let rules = SoftShadowSettings::default();
+        let (nan, inf) = (f32::NAN, f32::INFINITY);
+        let origins = [
+            Vec3::new(0.3, 0.01, 0.2),
+            Vec3::new(nan, 0.5, 0.0),
+            Vec3::new(1.0, inf, 0.0),
+            Vec3::new(-2.0, 0.2, 1.0),
+        ];
+        let dirs = [
+            Vec3::new(0.2, 3.0, -0.4),
+            Vec3::ZERO,
+            Vec3::new(0.0, nan, 1.0),
+            Vec3::new(1e-25, 0.0, 0.0),
+            Vec3::new(-0.5, 0.8, 0.1),
+        ];
+        let distances = [5.0, 0.0, -1.0, nan, inf, f32::NEG_INFINITY, 1e-3];
+        let mut marched = 0;
+        for seed in 0..200usize {
+            let q: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| {
+                let j = seed * 7 + i * 3;
+                (j % 5 != 4).then_some(ShadowQuery {
+                    origin: origins[j % origins.len()],
+                    dir: dirs[(j / 2) % dirs.len()],
+                    distance: distances[(j / 3) % distances.len()],
+                })
+            });
+            let soft = soft_shadows_x8(&BasicObjects, &q, 8.0, 64, Penumbra::Improved, &rules);
+            for i in 0..LANES {
+                let want = q[i].map(|q| {
+                    soft_shadow_with(
+                        &BasicObjects,
+                        q.origin,
+                        q.dir,
+                        q.distance,
+                        8.0,
+                        64,
+                        Penumbra::Improved,
+                        &rules,
+                    )
+                });
+                assert_eq!(soft[i], want, "{:?}", q[i]);
+                marched += usize::from(want.is_some_and(|w| w.steps > 0));
+            }
+        }
+        assert!(marched > 100, "{marched}");
+        // A field that is NaN above y = 0.3: those rays stop as `Invalid`, as the scalar
+        // march's do.
+        struct NanAbove;
+        impl Sdf for NanAbove {
+            fn distance(&self, p: Vec3) -> f32 {
+                if p.y > 0.3 {
+                    f32::NAN
+                } else {
+                    0.05 + p.x.abs() * 0.01
+                }
+            }
+        }
+        let q = queries(3);
+        let soft = soft_shadows_x8(&NanAbove, &q, 8.0, 64, Penumbra::Improved, &rules);
+        let mut invalid = 0;
+        for i in 0..LANES {
+            let want = q[i].map(|q| {
+                let (o, d, m) = (q.origin, q.dir, Penumbra::Improved);
+                soft_shadow_with(&NanAbove, o, d, q.distance, 8.0, 64, m, &rules)
+            });
+            assert_eq!(soft[i], want, "lane {i}");
+            invalid += usize::from(want.is_some_and(|w| w.outcome == Outcome::Invalid));
+        }
+        assert!(invalid > 3, "{invalid}");
     }
 
     #[test]
