@@ -9,7 +9,7 @@ use crate::accel::{march_layout_until_x8, Layout};
 use crate::march::{MarchSettings, Outcome};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
-use wide::{CmpEq, CmpGt, CmpLt, CmpNe};
+use wide::{CmpEq, CmpGt, CmpLt};
 
 use crate::shadows::{
     shadow_ray, Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED,

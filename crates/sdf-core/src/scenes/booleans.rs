@@ -373,15 +373,8 @@ impl Sdf for BooleansScene {
                 self.distance(lanes[i])
             }));
         }
-        let (floor, objects, _) = self.objects_x8(p);
-        let mut d = floor
-            .fast_min(objects[0])
-            .fast_min(objects[1])
-            .fast_min(objects[2]);
-        for &pair in &objects[3..] {
-            d = d.fast_min(pair);
-        }
-        d
+        let take = |d: &mut F8, _: usize, x: F8, _: F8| *d = d.fast_min(x);
+        self.each_object_x8(p, sd_plane_x8(p, 0.0), true, take)
     }
 
     /// `sample`'s material in SIMD lanes (sharp operators; smooth kinds lane by lane): the
@@ -547,47 +540,85 @@ impl BooleansScene {
     /// object, its own near it), and each pair's material as `pair` chooses it.
     #[inline]
     fn objects_x8(&self, p: Vec3x8) -> (F8, [F8; 6], [F8; 3]) {
+        let (mut objects, mut pair_ids) = ([F8::ZERO; 6], [F8::ZERO; 3]);
+        let take = |_: &mut F8, i: usize, x: F8, id: F8| {
+            objects[i] = x;
+            if i >= 3 {
+                pair_ids[i - 3] = id;
+            }
+        };
+        self.each_object_x8(p, F8::ZERO, false, take);
+        (sd_plane_x8(p, 0.0), objects, pair_ids)
+    }
+
+    /// Each object of the packet path in `distance`'s order (the frame, the cut cube, the
+    /// cut sphere, the three pairs), handed to `take(d, index, distance, material)` (the
+    /// material matters for the pairs only) with the running distance `d` (from `d0`). With
+    /// `skip`, an object is not evaluated where every lane's `d` is below its box's slab
+    /// distance along x ([`BooleansScene::SHARP_PARTS`]): every object is at least as far
+    /// as its box (its bounding shape's distance far from it, a sharp cut of shapes inside
+    /// the box near it), so a union with it would change nothing. Lanes with a NaN `d` or
+    /// a non-finite point never skip.
+    #[inline(always)]
+    fn each_object_x8(
+        &self,
+        p: Vec3x8,
+        d0: F8,
+        skip: bool,
+        mut take: impl FnMut(&mut F8, usize, F8, F8),
+    ) -> F8 {
+        let mut d = d0;
+        // (±0 where `p.y` and `p.z` are finite, NaN otherwise.)
+        let guard = (p.y + p.z) * F8::ZERO;
+        let far_from = |i: usize, d: F8| {
+            let b = Self::SHARP_PARTS[i];
+            let slab = (F8::splat(b.min.x) - p.x).fast_max(p.x - F8::splat(b.max.x)) + guard;
+            skip && slab.cmp_gt(d).move_mask() == 0xff
+        };
         let margin = F8::splat(Self::BOUNDING_MARGIN);
-        // `object`: the bounding shape's distance far away, the object's own near it.
-        let object = |bound: F8, exact: F8| bound.cmp_gt(margin).blend(bound, exact);
         let cross = |q: Vec3x8, w: f32, len: f32| {
             let x = sd_box_x8(q, Vec3::new(len, w, w));
             let y = sd_box_x8(q, Vec3::new(w, len, w));
             let z = sd_box_x8(q, Vec3::new(w, w, len));
             x.fast_min(y).fast_min(z)
         };
-        let frame = {
+        let none = F8::ZERO;
+        if !far_from(0, d) {
             let q = p - Self::FRAME_CENTRE;
             let bound = sd_box_x8(q, Vec3::splat(Self::FRAME_HALF));
-            object_x8(bound, margin, || {
+            let frame = object_x8(bound, margin, || {
                 let cube = sd_round_box_x8(q, Vec3::splat(Self::FRAME_HALF), Self::FRAME_ROUND);
                 let bars = cross(q, Self::FRAME_BAR, 2.0 * Self::FRAME_HALF);
                 cube.fast_max(-bars)
-            })
-        };
-        let cube = {
+            });
+            take(&mut d, 0, frame, none);
+        }
+        if !far_from(1, d) {
             let q = p - Self::CUBE_CENTRE;
             let cube = sd_box_x8(q, Vec3::splat(Self::CUBE_HALF));
-            object_x8(cube, margin, || {
+            let cut = object_x8(cube, margin, || {
                 let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::CUBE_HALF);
                 cube.fast_max(-bars)
-            })
-        };
-        let sphere = {
+            });
+            take(&mut d, 1, cut, none);
+        }
+        if !far_from(2, d) {
             let q = p - Self::SPHERE_CENTRE;
             let sphere = sd_sphere_x8(q, Self::SPHERE_RADIUS);
-            object_x8(sphere, margin, || {
+            let cut = object_x8(sphere, margin, || {
                 let bars = cross(q, Self::CROSS_BAR, 2.0 * Self::SPHERE_RADIUS);
                 sphere.fast_max(-bars)
-            })
-        };
-        let mut pairs = [F8::ZERO; 3];
-        let mut pair_ids = [F8::ZERO; 3];
+            });
+            take(&mut d, 2, cut, none);
+        }
         let (id_a, id_b) = (
             F8::splat(f32::from(Self::PAIR_A)),
             F8::splat(f32::from(Self::PAIR_B)),
         );
         for i in 0..3 {
+            if far_from(3 + i, d) {
+                continue;
+            }
             let q = p - Self::PAIR_CENTRES[i];
             let off = Self::PAIR_AXIS * Self::PAIR_OFFSETS[i];
             let a = sd_sphere_x8(q + off, Self::PAIR_RADIUS);
@@ -597,16 +628,17 @@ impl BooleansScene {
                 BoolOp::Subtract => (a, a.fast_max(-b), a.cmp_ge(-b)),
                 BoolOp::Intersect => (a.fast_max(b), a.fast_max(b), a.cmp_ge(b)),
             };
-            pairs[i] = object(bound, exact);
+            let pair = bound.cmp_gt(margin).blend(bound, exact);
             // Far from the pair `sample` names it A; near it, the operand `pair` picks.
             let far = bound.cmp_gt(margin);
-            pair_ids[i] = far.blend(id_a, first.blend(id_a, id_b));
+            take(
+                &mut d,
+                3 + i,
+                pair,
+                far.blend(id_a, first.blend(id_a, id_b)),
+            );
         }
-        (
-            sd_plane_x8(p, 0.0),
-            [frame, cube, sphere, pairs[0], pairs[1], pairs[2]],
-            pair_ids,
-        )
+        d
     }
 }
 /// `object` of the packet path: the bounding shape's distance in lanes farther than `margin`
@@ -625,6 +657,21 @@ fn object_x8(bound: F8, margin: F8, exact: impl FnOnce() -> F8) -> F8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn skipping_objects_changes_no_lane() {
+        for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+            let scene = BooleansScene::new(op, None, 0.0);
+            let unskipped = |v: Vec3x8| {
+                let (floor, objects, _) = scene.objects_x8(v);
+                objects.iter().fold(floor, |d, &x| d.fast_min(x))
+            };
+            let region = scene.layout().map(|l| l.bounds.grown(1.0)).unwrap();
+            crate::scenes::materials::skip_tests::assert_skipping_changes_nothing(
+                &scene, unskipped, region,
+            );
+        }
+    }
     use crate::normals::{normal, DEFAULT_NORMAL_STEP};
 
     fn variants() -> Vec<BooleansScene> {

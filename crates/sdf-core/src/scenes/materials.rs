@@ -321,7 +321,7 @@ mod packet_tests {
 }
 
 #[cfg(test)]
-mod skip_tests {
+pub(crate) mod skip_tests {
     use super::*;
     use crate::packet::LANES;
 
@@ -340,20 +340,27 @@ mod skip_tests {
             .fold(sd_plane_x8(p, 0.0), |d, x| x.fast_min(d))
     }
 
-    #[test]
-    fn skipping_objects_changes_no_lane() {
-        // Packets of eight nearby points (as rays of a span give them, so that objects are
-        // skipped), near and far from the objects, some with a NaN or infinite lane: each
-        // lane equals `sample`, NaN, infinities and signed zeros included.
+    /// Packets of eight nearby points (as rays of a span give them, so that objects are
+    /// skipped) around centres in `region`, some with a NaN or infinite coordinate in one
+    /// lane: `sdf`'s distances equal `unskipped` (its chain without skipping) in every lane,
+    /// and its distances and materials equal `sample` in every finite lane (the packet
+    /// primitives treat a NaN coordinate their own way; a zero may differ in sign). Returns the packets, for the caller's own checks.
+    pub(crate) fn assert_skipping_changes_nothing<S: Sdf>(
+        sdf: &S,
+        unskipped: impl Fn(Vec3x8) -> F8,
+        region: Aabb,
+    ) -> Vec<[Vec3; LANES]> {
         let mut s = 7u32;
         let mut rnd = || {
             s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             (s >> 8) as f32 / (1 << 24) as f32
         };
         let specials = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1e30, -0.0];
-        let mut skipped = 0;
+        let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        let size = region.max - region.min;
+        let mut packets = Vec::new();
         for round in 0..40_000 {
-            let centre = Vec3::new(rnd() * 10.0 - 5.0, rnd() * 3.0 - 0.2, rnd() * 5.0 - 2.5);
+            let centre = region.min + Vec3::new(rnd(), rnd(), rnd()) * size;
             let spread = [0.001, 0.05, 0.4][round % 3];
             let mut p: [Vec3; LANES] =
                 std::array::from_fn(|_| centre + (Vec3::new(rnd(), rnd(), rnd()) - 0.5) * spread);
@@ -362,34 +369,38 @@ mod skip_tests {
                 p[round % LANES][(round / 3) % 3] = v;
             }
             let v = Vec3x8::from_lanes(&p);
-            let (d, m) = (MaterialsScene.distance_x8(v), MaterialsScene.material_x8(v));
-            let unskipped = unskipped_x8(v).to_array();
+            let (d, m) = (sdf.distance_x8(v).to_array(), sdf.material_x8(v));
+            let plain = unskipped(v).to_array();
             for i in 0..LANES {
-                let (got, want) = (d.to_array()[i], MaterialsScene.sample(p[i]));
-                let same =
-                    |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
                 assert!(
-                    same(got, unskipped[i]),
-                    "{:?}: {got} against {}",
+                    same(d[i], plain[i]),
+                    "{:?}: {} against {}",
                     p[i],
-                    unskipped[i]
+                    d[i],
+                    plain[i]
                 );
                 if p[i].is_finite() {
-                    // (The packet primitives treat a NaN coordinate their own way.)
-                    assert!(
-                        same(got, want.distance),
-                        "{:?}: {got} against {}",
-                        p[i],
-                        want.distance
-                    );
+                    let want = sdf.sample(p[i]);
+                    // (Signed zeros too: the booleans' packet floor is +0 where the
+                    // plain one is -0, as before skipping.)
+                    let (got, w) = (d[i], want.distance);
+                    assert!(same(got, w) || got == w, "{:?}: {got} against {w}", p[i]);
                     assert_eq!(m[i], want.material, "{:?}", p[i]);
                 }
             }
-            // Some packets really skip: every lane nearer to the floor than to the last
-            // sphere's box along x.
-            let far = p.iter().all(|q| (q.x - 3.0).abs() - 0.71 > q.y);
-            skipped += usize::from(far);
+            packets.push(p);
         }
+        packets
+    }
+
+    #[test]
+    fn skipping_objects_changes_no_lane() {
+        let region = Aabb::new(Vec3::new(-5.0, -0.2, -2.5), Vec3::new(5.0, 2.8, 2.5));
+        let packets = assert_skipping_changes_nothing(&MaterialsScene, unskipped_x8, region);
+        // Some packets really skip: every lane nearer to the floor than to the last
+        // sphere's box along x.
+        let far = |p: &[Vec3; LANES]| p.iter().all(|q| (q.x - 3.0).abs() - 0.71 > q.y);
+        let skipped = packets.iter().filter(|p| far(p)).count();
         assert!(skipped > 5000, "{skipped}");
     }
 }
