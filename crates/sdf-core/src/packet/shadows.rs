@@ -337,6 +337,12 @@ mod tests {
         })
     }
 
+    /// The plain soft shadow of `q` with the tests' `k = 8`, 64 steps and default rules.
+    fn scalar_soft<S: Sdf>(sdf: &S, q: &ShadowQuery, method: Penumbra) -> ShadowRay {
+        let rules = SoftShadowSettings::default();
+        soft_shadow_with(sdf, q.origin, q.dir, q.distance, 8.0, 64, method, &rules)
+    }
+
     #[test]
     fn soft_shadows_of_odd_queries_equal_the_scalar_ones() {
         // Rays that need no march (not finite, no direction, the light at the origin) next
@@ -369,18 +375,7 @@ mod tests {
             });
             let soft = soft_shadows_x8(&BasicObjects, &q, 8.0, 64, Penumbra::Improved, &rules);
             for i in 0..LANES {
-                let want = q[i].map(|q| {
-                    soft_shadow_with(
-                        &BasicObjects,
-                        q.origin,
-                        q.dir,
-                        q.distance,
-                        8.0,
-                        64,
-                        Penumbra::Improved,
-                        &rules,
-                    )
-                });
+                let want = q[i].map(|q| scalar_soft(&BasicObjects, &q, Penumbra::Improved));
                 assert_eq!(soft[i], want, "{:?}", q[i]);
                 marched += usize::from(want.is_some_and(|w| w.steps > 0));
             }
@@ -402,10 +397,7 @@ mod tests {
         let soft = soft_shadows_x8(&NanAbove, &q, 8.0, 64, Penumbra::Improved, &rules);
         let mut invalid = 0;
         for i in 0..LANES {
-            let want = q[i].map(|q| {
-                let (o, d, m) = (q.origin, q.dir, Penumbra::Improved);
-                soft_shadow_with(&NanAbove, o, d, q.distance, 8.0, 64, m, &rules)
-            });
+            let want = q[i].map(|q| scalar_soft(&NanAbove, &q, Penumbra::Improved));
             assert_eq!(soft[i], want, "lane {i}");
             invalid += usize::from(want.is_some_and(|w| w.outcome == Outcome::Invalid));
         }
@@ -432,16 +424,7 @@ mod tests {
                         assert!(soft[i].is_none() && hard[i].is_none());
                         continue;
                     };
-                    let want = soft_shadow_with(
-                        &BasicObjects,
-                        q.origin,
-                        q.dir,
-                        q.distance,
-                        8.0,
-                        64,
-                        method,
-                        &rules,
-                    );
+                    let want = scalar_soft(&BasicObjects, &q, method);
                     assert_eq!(soft[i], Some(want), "soft {method:?} lane {i}");
                 }
             }
