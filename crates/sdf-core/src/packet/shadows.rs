@@ -239,8 +239,8 @@ fn starts_x8(
     let dir = Vec3x8::from_lanes(&q.map(|q| q.dir));
     let distance = F8::from(q.map(|q| q.distance));
     let zero = F8::ZERO;
-    // `x - x` is 0 exactly for finite `x`, NaN otherwise.
-    let finite = |v: F8| (v - v).cmp_eq(zero);
+    // `|x| < ∞` is false for infinities and NaN.
+    let finite = |v: F8| v.abs().cmp_lt(F8::splat(f32::INFINITY));
     let len = dir.length();
     let valid = finite(o.x)
         & finite(o.y)
