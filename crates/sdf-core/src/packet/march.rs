@@ -1,6 +1,6 @@
 //! The sphere-tracing loop over eight rays at once.
 
-use wide::{CmpEq, CmpGt, CmpLe, CmpLt, CmpNe};
+use wide::{CmpEq, CmpGt, CmpLe, CmpLt};
 
 use super::primitives::sd_plane_x8;
 use super::vec::{Vec3x8, F8, LANES};
@@ -92,8 +92,10 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
         packet_evals += 1;
         let threshold = eps.fast_max(rel * t);
         let next = t + d * factor;
-        // Lanes that may stop at this step; `settle` decides exactly, lane by lane.
-        let mut stop = d.cmp_ne(d) | d.cmp_lt(threshold) | !next.cmp_le(max_distance);
+        // Lanes that may stop at this step; `settle` decides exactly, lane by lane. A NaN
+        // distance is `!(d == d)`: `wide`'s `cmp_ne` is the ordered comparison under AVX, false
+        // for NaN (such a lane stopped anyway, through `!(next <= max_distance)`).
+        let mut stop = !d.cmp_eq(d) | d.cmp_lt(threshold) | !next.cmp_le(max_distance);
         stop |= next.cmp_eq(t);
         if step == 1 {
             stop |= d.cmp_le(-threshold);
