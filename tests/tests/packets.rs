@@ -115,13 +115,25 @@ fn assert_march_less_converges<S: Sdf>(mut scene: Scene<S>, label: &str, fewer: 
 #[test]
 fn booleans_and_materials_march_less_equals_the_converged_plain_loop() {
     // The sharp operators march through the objects' boxes (`layout_parts`), the smooth
-    // ones through the layout's one box; chapter 13's objects have a box each.
-    let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Round), 0.3);
+    // ones through the same boxes with the pairs' grown for the largest blend
+    // (`SMOOTH_PARTS`); chapter 13's objects have a box each.
     for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
         let scene = BooleansScene::scene(BooleansScene::new(op, None, 0.2));
         assert_march_less_converges(scene, &format!("booleans {op:?}"), 2);
     }
-    assert_march_less_converges(BooleansScene::scene(smooth), "booleans, round union", 2);
+    for (op, kind, k) in [
+        (BoolOp::Union, SmoothKind::Round, 0.3),
+        (
+            BoolOp::Union,
+            SmoothKind::Quadratic,
+            BooleansScene::SMOOTH_PARTS_K,
+        ),
+        (BoolOp::Subtract, SmoothKind::Exponential, 0.5),
+        (BoolOp::Intersect, SmoothKind::Chamfer, 1.0),
+    ] {
+        let scene = BooleansScene::scene(BooleansScene::new(op, Some(kind), k));
+        assert_march_less_converges(scene, &format!("booleans {op:?} {kind:?} {k}"), 2);
+    }
     for angle in [0.7, 2.5] {
         let scene = MaterialsScene::scene(MaterialsScene::KINDS, true, angle);
         assert_march_less_converges(scene, &format!("materials, light {angle}"), 2);

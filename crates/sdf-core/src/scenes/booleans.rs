@@ -110,6 +110,22 @@ impl BooleansScene {
         Self::pair_box(2),
     ];
 
+    /// The largest blend reach [`Self::SMOOTH_PARTS`] holds (the chapter's `k` range ends here).
+    pub const SMOOTH_PARTS_K: f32 = 2.0;
+
+    /// With a smooth kind and `k <= SMOOTH_PARTS_K`, the layout's parts: [`Self::SHARP_PARTS`]
+    /// with each pair's box grown by `SMOOTH_PARTS_K / 2`. A smooth union's surface lies where
+    /// `min(a, b) <= k / 2` (every kind lowers the minimum by at most `k / 2`), and the smooth
+    /// cuts and intersections only remove, so every surface stays in its box.
+    pub const SMOOTH_PARTS: [Aabb; 6] = [
+        Self::SHARP_PARTS[0],
+        Self::SHARP_PARTS[1],
+        Self::SHARP_PARTS[2],
+        Self::pair_box_grown(0, Self::SMOOTH_PARTS_K / 2.0),
+        Self::pair_box_grown(1, Self::SMOOTH_PARTS_K / 2.0),
+        Self::pair_box_grown(2, Self::SMOOTH_PARTS_K / 2.0),
+    ];
+
     /// The box `centre ± (half + 0.02)`.
     const fn around(c: Vec3, h: Vec3) -> Aabb {
         Aabb::around(c, h, 0.02)
@@ -117,7 +133,16 @@ impl BooleansScene {
 
     /// The box around pair `i`'s two spheres (sharp operators).
     const fn pair_box(i: usize) -> Aabb {
-        let (a, o, r) = (Self::PAIR_AXIS, Self::PAIR_OFFSETS[i], Self::PAIR_RADIUS);
+        Self::pair_box_grown(i, 0.0)
+    }
+
+    /// The box around pair `i`'s two spheres, each grown by `grow`.
+    const fn pair_box_grown(i: usize, grow: f32) -> Aabb {
+        let (a, o, r) = (
+            Self::PAIR_AXIS,
+            Self::PAIR_OFFSETS[i],
+            Self::PAIR_RADIUS + grow,
+        );
         // (`f32::abs` is `const` only from Rust 1.85, past the workspace's MSRV.)
         const fn abs(x: f32) -> f32 {
             if x < 0.0 {
@@ -414,14 +439,18 @@ impl Sdf for BooleansScene {
         }
     }
 
-    /// [`BooleansScene::SHARP_PARTS`] with sharp operators; with a smooth kind none (the
-    /// layout's one box, grown for the blend, stands in).
+    /// [`BooleansScene::SHARP_PARTS`] with sharp operators, [`BooleansScene::SMOOTH_PARTS`]
+    /// with a smooth kind up to `k = SMOOTH_PARTS_K`; beyond it none (the layout's one box,
+    /// grown for the blend, stands in).
     #[inline]
     fn layout_parts(&self) -> &[Aabb] {
-        if self.k() > 0.0 {
-            &[]
-        } else {
+        let k = self.k();
+        if !(k > 0.0) {
             &Self::SHARP_PARTS
+        } else if k <= Self::SMOOTH_PARTS_K {
+            &Self::SMOOTH_PARTS
+        } else {
+            &[]
         }
     }
 
@@ -508,8 +537,34 @@ mod layout_tests {
             // The check is real: without the frame's box its surface lies outside the rest.
             assert!(check(&parts[1..]).is_some(), "{op:?}");
         }
-        let smooth = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Quadratic), 0.3);
-        assert!(smooth.layout_parts().is_empty());
+        let beyond = BooleansScene::new(BoolOp::Union, Some(SmoothKind::Quadratic), 2.5);
+        assert!(beyond.layout_parts().is_empty());
+    }
+
+    #[test]
+    fn smooth_parts_hold_every_object_up_to_the_largest_k() {
+        let region = Aabb::new(Vec3::new(-7.0, -1.0, -5.0), Vec3::new(7.0, 7.0, 7.0));
+        for kind in SmoothKind::ALL {
+            for op in [BoolOp::Union, BoolOp::Subtract, BoolOp::Intersect] {
+                let scene = BooleansScene::new(op, Some(kind), BooleansScene::SMOOTH_PARTS_K);
+                let layout = scene.layout().unwrap();
+                let parts = scene.layout_parts();
+                assert_eq!(parts, &BooleansScene::SMOOTH_PARTS[..]);
+                assert!(parts
+                    .iter()
+                    .all(|p| layout.bounds.contains(p.min) && layout.bounds.contains(p.max)));
+                let l = scene.lipschitz();
+                let check = |parts: &[Aabb]| {
+                    crate::accel::parts_violation(&scene, layout.floor, parts, region, 100_000, l)
+                };
+                assert_eq!(check(parts), None, "{kind:?} {op:?}");
+                // The check is real: the sharp pairs' boxes do not hold a blended union.
+                if op == BoolOp::Union {
+                    let sharp = BooleansScene::SHARP_PARTS;
+                    assert!(check(&sharp).is_some(), "{kind:?}");
+                }
+            }
+        }
     }
 
     #[test]
