@@ -104,42 +104,40 @@ mod tests {
     };
     use proptest::prelude::*;
 
+    type Lanes = fn(SmoothKind, F8, F8, f32) -> F8;
+    type Scalar = fn(SmoothKind, f32, f32, f32) -> f32;
+
+    /// The three operators, lane form and scalar definition.
+    const OPERATORS: [(&str, Lanes, Scalar); 3] = [
+        ("union", op_smooth_union_with_x8, op_smooth_union_with),
+        (
+            "intersect",
+            op_smooth_intersect_with_x8,
+            op_smooth_intersect_with,
+        ),
+        (
+            "subtract",
+            op_smooth_subtract_with_x8,
+            op_smooth_subtract_with,
+        ),
+    ];
+
     fn check(kind: SmoothKind, a: [f32; 8], b: [f32; 8], k: f32) -> Result<(), TestCaseError> {
-        let (x, y) = (F8::from(a), F8::from(b));
-        let union = op_smooth_union_with_x8(kind, x, y, k).to_array();
-        let inter = op_smooth_intersect_with_x8(kind, x, y, k).to_array();
-        let sub = op_smooth_subtract_with_x8(kind, x, y, k).to_array();
-        for i in 0..8 {
-            let want = op_smooth_union_with(kind, a[i], b[i], k);
-            prop_assert_eq!(
-                union[i].to_bits(),
-                want.to_bits(),
-                "union {:?} {} {} {}",
-                kind,
-                a[i],
-                b[i],
-                k
-            );
-            let want = op_smooth_intersect_with(kind, a[i], b[i], k);
-            prop_assert_eq!(
-                inter[i].to_bits(),
-                want.to_bits(),
-                "intersect {:?} {} {} {}",
-                kind,
-                a[i],
-                b[i],
-                k
-            );
-            let want = op_smooth_subtract_with(kind, a[i], b[i], k);
-            prop_assert_eq!(
-                sub[i].to_bits(),
-                want.to_bits(),
-                "subtract {:?} {} {} {}",
-                kind,
-                a[i],
-                b[i],
-                k
-            );
+        for (name, lanes, scalar) in OPERATORS {
+            let got = lanes(kind, F8::from(a), F8::from(b), k).to_array();
+            for i in 0..8 {
+                let want = scalar(kind, a[i], b[i], k);
+                prop_assert_eq!(
+                    got[i].to_bits(),
+                    want.to_bits(),
+                    "{} {:?} {} {} {}",
+                    name,
+                    kind,
+                    a[i],
+                    b[i],
+                    k
+                );
+            }
         }
         Ok(())
     }
