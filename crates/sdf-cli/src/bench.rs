@@ -186,7 +186,18 @@ fn bench_named(name: &str, args: &BenchArgs) -> Result<BenchRow, String> {
 }
 
 /// Render `chapter` once to warm up, then `args.frames` times at time 0; summarise.
+///
+/// One measurement runs at a time in a process: the textbook switch
+/// ([`sdf_core::accel::set_textbook`]) is process-wide, so a second measurement running
+/// alongside would render its fast frames with the fast paths off (and the two would share the
+/// cores anyway, which spoils both timings).
 fn measure<C: Chapter>(name: &str, mut chapter: C, args: &BenchArgs) -> BenchRow {
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    // A measurement that panicked may have left the switch on: start from the fast paths.
+    let _turn = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    sdf_core::accel::set_textbook(false);
     let mut frame = Frame::new(args.width, args.height);
     let ctx = FrameContext {
         time: 0.0,
