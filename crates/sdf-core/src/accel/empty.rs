@@ -18,7 +18,7 @@
 //! ([`empty_space_violation`]), and the rendered image is tested against the plain loop.
 
 use glam::Vec3;
-use wide::{CmpGe, CmpLe, CmpLt};
+use wide::{CmpGe, CmpGt, CmpLe, CmpLt};
 
 use super::Aabb;
 use crate::march::{MarchResult, MarchSettings, Outcome};
@@ -91,6 +91,52 @@ impl EmptySpace {
             ),
             (rb.fast_max(start), end),
         ]
+    }
+
+    /// Look for a ray that a plain march stops on inside this space: `n` packets of eight rays from
+    /// points of its room outside its ball, in directions toward random points around the room,
+    /// each marched ([`march_x8_between`] with `settings`) over the part that
+    /// [`march_x8_skipping`] would skip: from its origin until it leaves the room or meets the
+    /// ball. Returns the first ray whose march hits (or starts inside) there, as `(origin, dir,
+    /// t)`; `None` when every one passes (a miss, or out of steps: a shadow ray's answer is the
+    /// same). This is what skipping relies on, and unlike [`empty_space_violation`] it holds for
+    /// a field that is only a bound near the room's boundary (a cut, `max(a, b)`). For tests.
+    #[must_use]
+    pub fn march_violation<S: Sdf + ?Sized>(
+        &self,
+        sdf: &S,
+        n: u32,
+        settings: &MarchSettings,
+    ) -> Option<(Vec3, Vec3, f32)> {
+        let (room, ball) = (self.room, self.ball);
+        let mut origin = super::sample_points(room, 0x68e3_1da4);
+        let mut target = super::sample_points(room.grown(1.0), 0x1b87_3593);
+        for _ in 0..n {
+            let o: [Vec3; LANES] = std::array::from_fn(|_| loop {
+                let p = origin();
+                if !ball.contains(p) {
+                    break p;
+                }
+            });
+            let d: [Vec3; LANES] =
+                std::array::from_fn(|i| (target() - o[i]).try_normalize().unwrap_or(Vec3::X));
+            let (ox, dx) = (Vec3x8::from_lanes(&o), Vec3x8::from_lanes(&d));
+            let (_, leaves, _) = room.ray_interval_x8(ox, dx);
+            let (enters_ball, _, meets) = ball.ray_interval_x8(ox, dx);
+            let meets = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                f32::from(u8::from(meets & (1 << i) != 0))
+            }));
+            let end = meets
+                .cmp_gt(F8::ZERO)
+                .blend(enters_ball.fast_min(leaves), leaves);
+            let marched = march_x8_between(sdf, ox, dx, F8::ZERO, end, 0xff, settings);
+            for (i, r) in marched.results.iter().enumerate() {
+                if matches!(r.outcome, Outcome::Hit | Outcome::Inside) {
+                    return Some((o[i], d[i], r.t));
+                }
+            }
+        }
+        None
     }
 }
 

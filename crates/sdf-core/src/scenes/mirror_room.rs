@@ -119,13 +119,21 @@ impl MirrorRoom {
         Vec3::new(0.0, 0.3 * (0.7 * self.time).sin(), 0.0)
     }
 
-    /// The room's empty middle: inside the box `HALF - 0.5` the walls and the cubes are
-    /// farther than that box's boundary (the cubes are cut to the layer outside it), so the
-    /// only surface there is the sphere's, inside the ball of radius `RADIUS + AMP` (the
-    /// wobble moves the surface by at most `AMP`) grown by [`Self::BALL_MARGIN`].
+    /// The room's empty middle: inside the box `HALF - CUBE_TOP - BOX_MARGIN` the walls and
+    /// the cubes are farther than that box's boundary, so the only surface there is the
+    /// sphere's, inside the ball of radius `RADIUS + AMP` (the wobble moves the surface by at
+    /// most `AMP`) grown by [`Self::BALL_MARGIN`].
+    ///
+    /// Why the cubes stay outside it: the cut keeps a cube only outside `HALF - 0.5`, and the
+    /// cubes are centred on the unit lattice with an outer half size of 0.36, so the cubes
+    /// centred one unit in from a wall (reaching `0.64` from it) are cut away entirely, and
+    /// what is left inside the room are the cubes centred on the wall planes, reaching
+    /// [`Self::CUBE_TOP`] from them. (Until the fifth session the box was the cut's own
+    /// `HALF - 0.5`: a shadow ray leaving a cube's top face then had to climb another 0.14 to
+    /// the box, about ten short steps.)
     #[must_use]
     pub fn empty_middle(&self) -> EmptySpace {
-        let inner = Self::HALF - Vec3::splat(0.5);
+        let inner = Self::HALF - Vec3::splat(Self::CUBE_TOP + Self::BOX_MARGIN);
         EmptySpace {
             room: Aabb::new(-inner, inner),
             ball: Ball {
@@ -138,6 +146,15 @@ impl MirrorRoom {
     /// No point of a unit cell is farther than this from the cell's rounded cube (a corner:
     /// `|(0.5 - 0.28)·(1, 1, 1)| - 0.08 ≈ 0.301`), with room for rounding.
     pub const CUBE_REACH: f32 = 0.31;
+
+    /// How far the cubes reach from their wall into the room: their outer half size.
+    pub const CUBE_TOP: f32 = 0.36;
+
+    /// How far inside the cubes' reach [`Self::empty_middle`]'s box stays: a march stops where
+    /// the distance is below its epsilon, so up to that far from a surface; the margin holds
+    /// every epsilon up to `0.005` (as [`Self::BALL_MARGIN`] does for the sphere), with room for
+    /// rounding.
+    pub const BOX_MARGIN: f32 = 0.01;
 
     /// How far the sphere's bounding ball reaches past `RADIUS + AMP`: a march stops where
     /// the (Lipschitz-divided) distance is below its epsilon, up to `epsilon · lipschitz`
@@ -218,7 +235,7 @@ impl MirrorRoom {
                 y: p.y - round_x8(p.y),
                 z: p.z - round_x8(p.z),
             };
-            let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
+            let cubes = sd_round_box_x8(cell, Vec3::splat(Self::CUBE_TOP), 0.08);
             let cubes = cubes.fast_max(near_walls);
             let nearer = cubes.cmp_lt(walls);
             (
@@ -255,7 +272,7 @@ impl Sdf for MirrorRoom {
         let walls = -sd_box(p, Self::HALF);
         // Rounded cubes on a unit grid, kept only in the layer next to the walls; their
         // centres lie on the wall planes, so half of each cube sticks out into the room.
-        let cubes = sd_round_box(op_repeat(p, Vec3::ONE), Vec3::splat(0.36), 0.08);
+        let cubes = sd_round_box(op_repeat(p, Vec3::ONE), Vec3::splat(Self::CUBE_TOP), 0.08);
         let near_walls = -sd_box(p, Self::HALF - Vec3::splat(0.5));
         let cubes = op_intersect(cubes, near_walls);
         // The wobbling sphere: displaced, then scaled by its Lipschitz bound.
@@ -312,21 +329,42 @@ mod tests {
     #[test]
     fn the_empty_middle_holds_no_surface_but_the_sphere() {
         let lipschitz = MirrorRoom::lipschitz();
+        let settings = MirrorRoom::scene(0.0, 2).march;
         for time in [0.0, 1.0, 2.7, 13.0] {
             let room = MirrorRoom { time };
             let space = room.empty_middle();
+            // Inside the cut's box `HALF - 0.5` the field itself reaches the box's boundary.
+            let mut cut = space;
+            let inner = MirrorRoom::HALF - Vec3::splat(0.5);
+            cut.room = Aabb::new(-inner, inner);
             assert_eq!(
-                empty_space_violation(&room, &space, 200_000, lipschitz),
+                empty_space_violation(&room, &cut, 200_000, lipschitz),
                 None,
                 "at {time}"
             );
-            // The check can fail: a room reaching into the cubes, a ball too small.
-            let mut wide = space;
+            // Between it and the cubes' tops the field is the cut (a bound, smaller than the
+            // way to the cubes), so there the claim is checked as skipping uses it: no march
+            // from inside the box stops before it leaves the box or meets the ball.
+            assert_eq!(
+                space.march_violation(&room, 5_000, &settings),
+                None,
+                "at {time}"
+            );
+            // The checks can fail: a room reaching into the cubes, or only past their tops; a
+            // ball too small.
+            let mut wide = cut;
             wide.room = wide.room.grown(0.2);
             assert!(empty_space_violation(&room, &wide, 200_000, lipschitz).is_some());
+            for grow in [0.2, 0.02] {
+                let mut wide = space;
+                wide.room = wide.room.grown(grow);
+                let found = wide.march_violation(&room, 5_000, &settings);
+                assert!(found.is_some(), "grown by {grow} at {time}");
+            }
             let mut small = space;
             small.ball.radius = MirrorRoom::RADIUS;
             assert!(empty_space_violation(&room, &small, 200_000, lipschitz).is_some());
+            assert!(small.march_violation(&room, 5_000, &settings).is_some());
         }
         // The layout's box is all of space: nothing can lie outside it.
         let layout = MirrorRoom::default().layout().unwrap();
