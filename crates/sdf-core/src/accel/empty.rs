@@ -60,13 +60,17 @@ impl Ball {
 }
 
 /// Space a scene knows to be empty: inside the box `room` every surface lies inside `ball`
-/// (a radius of 0 for a room with nothing in it).
+/// (a radius of 0 for a room with nothing in it), and, where the scene knows one, a `core`
+/// inside the ball that is solid throughout.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EmptySpace {
     /// The box; its inside, less the ball, holds no surface.
     pub room: Aabb,
     /// The one region inside the box that may hold surfaces.
     pub ball: Ball,
+    /// A ball inside a solid: a segment that passes through it is blocked, whatever a march
+    /// would meet first (a shadow ray's answer; [`march_x8_skipping`] marches no such ray).
+    pub core: Option<Ball>,
 }
 
 impl EmptySpace {
@@ -138,12 +142,39 @@ impl EmptySpace {
         }
         None
     }
+
+    /// Look for a point of `core` outside the solid: `n` points drawn from the core's
+    /// bounding box; the first inside the core where the scene's distance is not below
+    /// `-margin`, as `(point, distance)`. `None` when every one is inside (or without a
+    /// core). For tests.
+    #[must_use]
+    pub fn core_violation<S: Sdf + ?Sized>(
+        &self,
+        sdf: &S,
+        n: u32,
+        margin: f32,
+    ) -> Option<(Vec3, f32)> {
+        let core = self.core?;
+        let r = Vec3::splat(core.radius);
+        let mut point =
+            super::sample_points(Aabb::new(core.centre - r, core.centre + r), 0x27d4_eb2f);
+        (0..n)
+            .map(|_| point())
+            .filter(|&p| core.contains(p))
+            .find_map(|p| {
+                let d = sdf.distance(p);
+                (!(d < -margin)).then_some((p, d))
+            })
+    }
 }
 
 /// [`march_x8_between`] over `start ..= end` of each lane's ray, skipping the pieces that
 /// `space` says are empty ([`EmptySpace::pieces_x8`]): each piece that may hold a surface is
 /// marched in turn until one stops the ray; a ray that passes all of them is a
-/// [`Outcome::Miss`]. Steps and evaluations are the sums over the pieces, and the pieces
+/// [`Outcome::Miss`]. A ray whose segment passes through `space.core` is blocked: a
+/// [`Outcome::Hit`] where it enters the core, with no step (only whether it is blocked is
+/// meant: a march would stop at the first surface on the way, which is not marched for).
+/// Steps and evaluations are the sums over the pieces, and the pieces
 /// share one budget of `settings.max_steps` steps per ray: a ray that has used it up is a
 /// [`Outcome::StepLimit`] where it stands, as in the plain loop. Each lane's result depends on
 /// its own ray only.
@@ -163,6 +194,20 @@ pub fn march_x8_skipping<S: Sdf + ?Sized>(
     let mut results: [MarchResult; LANES] =
         std::array::from_fn(|i| MarchResult::stopped(Outcome::Miss, ends[i], 0, f32::MAX));
     let mut going = active & ((1 << LANES) - 1);
+    if let Some(core) = &space.core {
+        let (ca, cb, meets) = core.ray_interval_x8(o, d);
+        let through = ca.cmp_lt(cb) & ca.cmp_lt(end) & cb.cmp_gt(start);
+        let blocked = going & meets & through.move_mask() as u32;
+        if blocked != 0 {
+            let at = ca.fast_max(start).to_array();
+            for (i, r) in results.iter_mut().enumerate() {
+                if blocked & (1 << i) != 0 {
+                    *r = MarchResult::stopped(Outcome::Hit, at[i], 0, 0.0);
+                }
+            }
+            going &= !blocked;
+        }
+    }
     // Steps each lane has left of its one budget.
     let mut left = [settings.max_steps; LANES];
     let mut packet_evals = 0;

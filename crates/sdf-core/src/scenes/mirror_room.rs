@@ -140,6 +140,12 @@ impl MirrorRoom {
                 centre: self.sphere_centre(),
                 radius: Self::RADIUS + Self::AMP + Self::BALL_MARGIN,
             },
+            // The wobble moves the surface in by at most `AMP`: the ball `RADIUS - AMP` is
+            // solid, and so (by a margin for the march's epsilon and rounding) is this one.
+            core: Some(Ball {
+                centre: self.sphere_centre(),
+                radius: Self::RADIUS - Self::AMP - Self::BALL_MARGIN,
+            }),
         }
     }
 
@@ -361,6 +367,18 @@ mod tests {
                 let found = wide.march_violation(&room, 5_000, &settings);
                 assert!(found.is_some(), "grown by {grow} at {time}");
             }
+            // The sphere's core is solid, and a core as large as the sphere is not.
+            assert_eq!(
+                space.core_violation(&room, 200_000, 1e-3),
+                None,
+                "at {time}"
+            );
+            let mut big = space;
+            big.core = big.core.map(|c| Ball {
+                radius: MirrorRoom::RADIUS,
+                ..c
+            });
+            assert!(big.core_violation(&room, 200_000, 1e-3).is_some());
             let mut small = space;
             small.ball.radius = MirrorRoom::RADIUS;
             assert!(empty_space_violation(&room, &small, 200_000, lipschitz).is_some());
@@ -444,5 +462,55 @@ mod tests {
         }
         // The budget did bind (the test can fail), across pieces as well as within one.
         assert!(limited > 100, "{limited}");
+    }
+    #[test]
+    fn rays_through_the_core_are_blocked_as_the_march_finds_them() {
+        use crate::accel::{march_x8_skipping, sample_points};
+        use crate::march::Outcome;
+        use crate::packet::{march_x8_between, Vec3x8, F8};
+        let settings = MirrorRoom::scene(0.0, 2).march;
+        let mut blocked = 0;
+        for time in [0.0, 2.7] {
+            let room = MirrorRoom { time };
+            let space = room.empty_middle();
+            let core = space.core.unwrap();
+            let inner = Aabb::new(-MirrorRoom::HALF * 0.9, MirrorRoom::HALF * 0.9);
+            let mut point = sample_points(inner, 0x5bd1_e995);
+            let mut near_core = sample_points(
+                Aabb::new(
+                    core.centre - Vec3::splat(1.6),
+                    core.centre + Vec3::splat(1.6),
+                ),
+                0x1656_67b1,
+            );
+            for _ in 0..400 {
+                // From outside the ball toward a point near the core, on to twice as far.
+                let o: [Vec3; 8] = std::array::from_fn(|_| loop {
+                    let p = point();
+                    if !space.ball.contains(p) {
+                        break p;
+                    }
+                });
+                let aim: [Vec3; 8] = std::array::from_fn(|_| near_core());
+                let d: [Vec3; 8] = std::array::from_fn(|i| (aim[i] - o[i]).normalize());
+                let end: [f32; 8] = std::array::from_fn(|i| 2.0 * (aim[i] - o[i]).length());
+                let (o, d, end) = (
+                    Vec3x8::from_lanes(&o),
+                    Vec3x8::from_lanes(&d),
+                    F8::from(end),
+                );
+                let start = F8::splat(0.01);
+                let got = march_x8_skipping(&room, &space, o, d, start, end, 0xff, &settings);
+                let all = march_x8_between(&room, o, d, start, end, 0xff, &settings);
+                for (g, a) in got.results.iter().zip(&all.results) {
+                    if g.outcome == Outcome::Hit && g.steps == 0 {
+                        // Skipped as blocked: the march through it is blocked too.
+                        blocked += 1;
+                        assert!(matches!(a.outcome, Outcome::Hit | Outcome::Inside), "{a:?}");
+                    }
+                }
+            }
+        }
+        assert!(blocked > 1000, "{blocked}");
     }
 }
