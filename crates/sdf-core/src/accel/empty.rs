@@ -7,7 +7,8 @@
 //! the room (or starts, inside it) and where it meets the ball (the analytic ray-sphere test)
 //! or leaves the room (the slab test). It is marched only over the pieces of its segment that
 //! may hold a surface: up to where it enters the room, through the ball, and from where it
-//! leaves the room on ([`march_x8_skipping`]).
+//! leaves the room on ([`march_x8_skipping`]). A scene may also name a solid core inside the
+//! ball: a shadow ray through it is blocked, and is not marched at all.
 //!
 //! A scene offers this with [`crate::Sdf::empty_space`]; the layout march of shadow rays
 //! ([`crate::accel::march_layout_until_x8`], [`crate::accel::hard_shadow_layout`]) then skips
@@ -127,12 +128,14 @@ impl EmptySpace {
             let (ox, dx) = (Vec3x8::from_lanes(&o), Vec3x8::from_lanes(&d));
             let (_, leaves, _) = room.ray_interval_x8(ox, dx);
             let (enters_ball, _, meets) = ball.ray_interval_x8(ox, dx);
-            let meets = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
-                f32::from(u8::from(meets & (1 << i) != 0))
+            let (leaves, enters_ball) = (leaves.to_array(), enters_ball.to_array());
+            let end = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                if meets & (1 << i) != 0 {
+                    enters_ball[i].min(leaves[i])
+                } else {
+                    leaves[i]
+                }
             }));
-            let end = meets
-                .cmp_gt(F8::ZERO)
-                .blend(enters_ball.fast_min(leaves), leaves);
             let marched = march_x8_between(sdf, ox, dx, F8::ZERO, end, 0xff, settings);
             for (i, r) in marched.results.iter().enumerate() {
                 if matches!(r.outcome, Outcome::Hit | Outcome::Inside) {
