@@ -7,7 +7,8 @@
 //! the room (or starts, inside it) and where it meets the ball (the analytic ray-sphere test)
 //! or leaves the room (the slab test). It is marched only over the pieces of its segment that
 //! may hold a surface: up to where it enters the room, through the ball, and from where it
-//! leaves the room on ([`march_x8_skipping`]).
+//! leaves the room on ([`march_x8_skipping`]). A scene may also name a solid core inside the
+//! ball: a shadow ray through it is blocked, and is not marched at all.
 //!
 //! A scene offers this with [`crate::Sdf::empty_space`]; the layout march of shadow rays
 //! ([`crate::accel::march_layout_until_x8`], [`crate::accel::hard_shadow_layout`]) then skips
@@ -18,7 +19,7 @@
 //! ([`empty_space_violation`]), and the rendered image is tested against the plain loop.
 
 use glam::Vec3;
-use wide::{CmpGe, CmpLe, CmpLt};
+use wide::{CmpGe, CmpGt, CmpLe, CmpLt};
 
 use super::Aabb;
 use crate::march::{MarchResult, MarchSettings, Outcome};
@@ -60,13 +61,17 @@ impl Ball {
 }
 
 /// Space a scene knows to be empty: inside the box `room` every surface lies inside `ball`
-/// (a radius of 0 for a room with nothing in it).
+/// (a radius of 0 for a room with nothing in it), and, where the scene knows one, a `core`
+/// inside the ball that is solid throughout.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EmptySpace {
     /// The box; its inside, less the ball, holds no surface.
     pub room: Aabb,
     /// The one region inside the box that may hold surfaces.
     pub ball: Ball,
+    /// A ball inside a solid: a segment that passes through it is blocked, whatever a march
+    /// would meet first (a shadow ray's answer; [`march_x8_skipping`] marches no such ray).
+    pub core: Option<Ball>,
 }
 
 impl EmptySpace {
@@ -92,12 +97,87 @@ impl EmptySpace {
             (rb.fast_max(start), end),
         ]
     }
+
+    /// Look for a ray that a plain march stops on inside this space: `n` packets of eight rays from
+    /// points of its room outside its ball, in directions toward random points around the room,
+    /// each marched ([`march_x8_between`] with `settings`) over the part that
+    /// [`march_x8_skipping`] would skip: from its origin until it leaves the room or meets the
+    /// ball. Returns the first ray whose march hits (or starts inside) there, as `(origin, dir,
+    /// t)`; `None` when every one passes (a miss, or out of steps: a shadow ray's answer is the
+    /// same). This is what skipping relies on, and unlike [`empty_space_violation`] it holds for
+    /// a field that is only a bound near the room's boundary (a cut, `max(a, b)`). For tests.
+    #[must_use]
+    pub fn march_violation<S: Sdf + ?Sized>(
+        &self,
+        sdf: &S,
+        n: u32,
+        settings: &MarchSettings,
+    ) -> Option<(Vec3, Vec3, f32)> {
+        let (room, ball) = (self.room, self.ball);
+        let mut origin = super::sample_points(room, 0x68e3_1da4);
+        let mut target = super::sample_points(room.grown(1.0), 0x1b87_3593);
+        for _ in 0..n {
+            let o: [Vec3; LANES] = std::array::from_fn(|_| loop {
+                let p = origin();
+                if !ball.contains(p) {
+                    break p;
+                }
+            });
+            let d: [Vec3; LANES] =
+                std::array::from_fn(|i| (target() - o[i]).try_normalize().unwrap_or(Vec3::X));
+            let (ox, dx) = (Vec3x8::from_lanes(&o), Vec3x8::from_lanes(&d));
+            let (_, leaves, _) = room.ray_interval_x8(ox, dx);
+            let (enters_ball, _, meets) = ball.ray_interval_x8(ox, dx);
+            let (leaves, enters_ball) = (leaves.to_array(), enters_ball.to_array());
+            let end = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                if meets & (1 << i) != 0 {
+                    enters_ball[i].min(leaves[i])
+                } else {
+                    leaves[i]
+                }
+            }));
+            let marched = march_x8_between(sdf, ox, dx, F8::ZERO, end, 0xff, settings);
+            for (i, r) in marched.results.iter().enumerate() {
+                if matches!(r.outcome, Outcome::Hit | Outcome::Inside) {
+                    return Some((o[i], d[i], r.t));
+                }
+            }
+        }
+        None
+    }
+
+    /// Look for a point of `core` outside the solid: `n` points drawn from the core's
+    /// bounding box; the first inside the core where the scene's distance is not below
+    /// `-margin`, as `(point, distance)`. `None` when every one is inside (or without a
+    /// core). For tests.
+    #[must_use]
+    pub fn core_violation<S: Sdf + ?Sized>(
+        &self,
+        sdf: &S,
+        n: u32,
+        margin: f32,
+    ) -> Option<(Vec3, f32)> {
+        let core = self.core?;
+        let r = Vec3::splat(core.radius);
+        let mut point =
+            super::sample_points(Aabb::new(core.centre - r, core.centre + r), 0x27d4_eb2f);
+        (0..n)
+            .map(|_| point())
+            .filter(|&p| core.contains(p))
+            .find_map(|p| {
+                let d = sdf.distance(p);
+                (!(d < -margin)).then_some((p, d))
+            })
+    }
 }
 
 /// [`march_x8_between`] over `start ..= end` of each lane's ray, skipping the pieces that
 /// `space` says are empty ([`EmptySpace::pieces_x8`]): each piece that may hold a surface is
 /// marched in turn until one stops the ray; a ray that passes all of them is a
-/// [`Outcome::Miss`]. Steps and evaluations are the sums over the pieces, and the pieces
+/// [`Outcome::Miss`]. A ray whose segment passes through `space.core` is blocked: a
+/// [`Outcome::Hit`] where it enters the core, with no step (only whether it is blocked is
+/// meant: a march would stop at the first surface on the way, which is not marched for).
+/// Steps and evaluations are the sums over the pieces, and the pieces
 /// share one budget of `settings.max_steps` steps per ray: a ray that has used it up is a
 /// [`Outcome::StepLimit`] where it stands, as in the plain loop. Each lane's result depends on
 /// its own ray only.
@@ -117,6 +197,20 @@ pub fn march_x8_skipping<S: Sdf + ?Sized>(
     let mut results: [MarchResult; LANES] =
         std::array::from_fn(|i| MarchResult::stopped(Outcome::Miss, ends[i], 0, f32::MAX));
     let mut going = active & ((1 << LANES) - 1);
+    if let Some(core) = &space.core {
+        let (ca, cb, meets) = core.ray_interval_x8(o, d);
+        let through = ca.cmp_lt(cb) & ca.cmp_lt(end) & cb.cmp_gt(start);
+        let blocked = going & meets & through.move_mask() as u32;
+        if blocked != 0 {
+            let at = ca.fast_max(start).to_array();
+            for (i, r) in results.iter_mut().enumerate() {
+                if blocked & (1 << i) != 0 {
+                    *r = MarchResult::stopped(Outcome::Hit, at[i], 0, 0.0);
+                }
+            }
+            going &= !blocked;
+        }
+    }
     // Steps each lane has left of its one budget.
     let mut left = [settings.max_steps; LANES];
     let mut packet_evals = 0;

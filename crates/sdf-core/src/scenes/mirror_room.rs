@@ -119,25 +119,48 @@ impl MirrorRoom {
         Vec3::new(0.0, 0.3 * (0.7 * self.time).sin(), 0.0)
     }
 
-    /// The room's empty middle: inside the box `HALF - 0.5` the walls and the cubes are
-    /// farther than that box's boundary (the cubes are cut to the layer outside it), so the
-    /// only surface there is the sphere's, inside the ball of radius `RADIUS + AMP` (the
-    /// wobble moves the surface by at most `AMP`) grown by [`Self::BALL_MARGIN`].
+    /// The room's empty middle: inside the box `HALF - CUBE_TOP - BOX_MARGIN` the walls and
+    /// the cubes are farther than that box's boundary, so the only surface there is the
+    /// sphere's, inside the ball of radius `RADIUS + AMP` (the wobble moves the surface by at
+    /// most `AMP`) grown by [`Self::BALL_MARGIN`].
+    ///
+    /// Why the cubes stay outside it: the cut keeps a cube only outside `HALF - 0.5`, and the
+    /// cubes are centred on the unit lattice with an outer half size of 0.36, so the cubes
+    /// centred one unit in from a wall (reaching `0.64` from it) are cut away entirely, and
+    /// what is left inside the room are the cubes centred on the wall planes, reaching
+    /// [`Self::CUBE_TOP`] from them. (Until the fifth session the box was the cut's own
+    /// `HALF - 0.5`: a shadow ray leaving a cube's top face then had to climb another 0.14 to
+    /// the box, about ten short steps.)
     #[must_use]
     pub fn empty_middle(&self) -> EmptySpace {
-        let inner = Self::HALF - Vec3::splat(0.5);
+        let inner = Self::HALF - Vec3::splat(Self::CUBE_TOP + Self::BOX_MARGIN);
         EmptySpace {
             room: Aabb::new(-inner, inner),
             ball: Ball {
                 centre: self.sphere_centre(),
                 radius: Self::RADIUS + Self::AMP + Self::BALL_MARGIN,
             },
+            // The wobble moves the surface in by at most `AMP`: the ball `RADIUS - AMP` is
+            // solid, and so (by a margin for the march's epsilon and rounding) is this one.
+            core: Some(Ball {
+                centre: self.sphere_centre(),
+                radius: Self::RADIUS - Self::AMP - Self::BALL_MARGIN,
+            }),
         }
     }
 
     /// No point of a unit cell is farther than this from the cell's rounded cube (a corner:
     /// `|(0.5 - 0.28)·(1, 1, 1)| - 0.08 ≈ 0.301`), with room for rounding.
     pub const CUBE_REACH: f32 = 0.31;
+
+    /// How far the cubes reach from their wall into the room: their outer half size.
+    pub const CUBE_TOP: f32 = 0.36;
+
+    /// How far inside the cubes' reach [`Self::empty_middle`]'s box stays: a march stops where
+    /// the distance is below its epsilon, so up to that far from a surface; the margin holds
+    /// every epsilon up to `0.005` (as [`Self::BALL_MARGIN`] does for the sphere), with room for
+    /// rounding.
+    pub const BOX_MARGIN: f32 = 0.01;
 
     /// How far the sphere's bounding ball reaches past `RADIUS + AMP`: a march stops where
     /// the (Lipschitz-divided) distance is below its epsilon, up to `epsilon · lipschitz`
@@ -218,7 +241,7 @@ impl MirrorRoom {
                 y: p.y - round_x8(p.y),
                 z: p.z - round_x8(p.z),
             };
-            let cubes = sd_round_box_x8(cell, Vec3::splat(0.36), 0.08);
+            let cubes = sd_round_box_x8(cell, Vec3::splat(Self::CUBE_TOP), 0.08);
             let cubes = cubes.fast_max(near_walls);
             let nearer = cubes.cmp_lt(walls);
             (
@@ -255,7 +278,7 @@ impl Sdf for MirrorRoom {
         let walls = -sd_box(p, Self::HALF);
         // Rounded cubes on a unit grid, kept only in the layer next to the walls; their
         // centres lie on the wall planes, so half of each cube sticks out into the room.
-        let cubes = sd_round_box(op_repeat(p, Vec3::ONE), Vec3::splat(0.36), 0.08);
+        let cubes = sd_round_box(op_repeat(p, Vec3::ONE), Vec3::splat(Self::CUBE_TOP), 0.08);
         let near_walls = -sd_box(p, Self::HALF - Vec3::splat(0.5));
         let cubes = op_intersect(cubes, near_walls);
         // The wobbling sphere: displaced, then scaled by its Lipschitz bound.
@@ -312,21 +335,54 @@ mod tests {
     #[test]
     fn the_empty_middle_holds_no_surface_but_the_sphere() {
         let lipschitz = MirrorRoom::lipschitz();
+        let settings = MirrorRoom::scene(0.0, 2).march;
         for time in [0.0, 1.0, 2.7, 13.0] {
             let room = MirrorRoom { time };
             let space = room.empty_middle();
+            // Inside the cut's box `HALF - 0.5` the field itself reaches the box's boundary.
+            let mut cut = space;
+            let inner = MirrorRoom::HALF - Vec3::splat(0.5);
+            cut.room = Aabb::new(-inner, inner);
             assert_eq!(
-                empty_space_violation(&room, &space, 200_000, lipschitz),
+                empty_space_violation(&room, &cut, 200_000, lipschitz),
                 None,
                 "at {time}"
             );
-            // The check can fail: a room reaching into the cubes, a ball too small.
-            let mut wide = space;
+            // Between it and the cubes' tops the field is the cut (a bound, smaller than the
+            // way to the cubes), so there the claim is checked as skipping uses it: no march
+            // from inside the box stops before it leaves the box or meets the ball.
+            assert_eq!(
+                space.march_violation(&room, 5_000, &settings),
+                None,
+                "at {time}"
+            );
+            // The checks can fail: a room reaching into the cubes, or only past their tops; a
+            // ball too small.
+            let mut wide = cut;
             wide.room = wide.room.grown(0.2);
             assert!(empty_space_violation(&room, &wide, 200_000, lipschitz).is_some());
+            for grow in [0.2, 0.02] {
+                let mut wide = space;
+                wide.room = wide.room.grown(grow);
+                let found = wide.march_violation(&room, 5_000, &settings);
+                assert!(found.is_some(), "grown by {grow} at {time}");
+            }
+            // The sphere's core is solid, and a core as large as the sphere is not.
+            assert_eq!(
+                space.core_violation(&room, 200_000, 1e-3),
+                None,
+                "at {time}"
+            );
+            let mut big = space;
+            big.core = big.core.map(|c| Ball {
+                radius: MirrorRoom::RADIUS,
+                ..c
+            });
+            assert!(big.core_violation(&room, 200_000, 1e-3).is_some());
             let mut small = space;
             small.ball.radius = MirrorRoom::RADIUS;
             assert!(empty_space_violation(&room, &small, 200_000, lipschitz).is_some());
+            assert!(small.march_violation(&room, 5_000, &settings).is_some());
         }
         // The layout's box is all of space: nothing can lie outside it.
         let layout = MirrorRoom::default().layout().unwrap();
@@ -406,5 +462,55 @@ mod tests {
         }
         // The budget did bind (the test can fail), across pieces as well as within one.
         assert!(limited > 100, "{limited}");
+    }
+    #[test]
+    fn rays_through_the_core_are_blocked_as_the_march_finds_them() {
+        use crate::accel::{march_x8_skipping, sample_points};
+        use crate::march::Outcome;
+        use crate::packet::{march_x8_between, Vec3x8, F8};
+        let settings = MirrorRoom::scene(0.0, 2).march;
+        let mut blocked = 0;
+        for time in [0.0, 2.7] {
+            let room = MirrorRoom { time };
+            let space = room.empty_middle();
+            let core = space.core.unwrap();
+            let inner = Aabb::new(-MirrorRoom::HALF * 0.9, MirrorRoom::HALF * 0.9);
+            let mut point = sample_points(inner, 0x5bd1_e995);
+            let mut near_core = sample_points(
+                Aabb::new(
+                    core.centre - Vec3::splat(1.6),
+                    core.centre + Vec3::splat(1.6),
+                ),
+                0x1656_67b1,
+            );
+            for _ in 0..400 {
+                // From outside the ball toward a point near the core, on to twice as far.
+                let o: [Vec3; 8] = std::array::from_fn(|_| loop {
+                    let p = point();
+                    if !space.ball.contains(p) {
+                        break p;
+                    }
+                });
+                let aim: [Vec3; 8] = std::array::from_fn(|_| near_core());
+                let d: [Vec3; 8] = std::array::from_fn(|i| (aim[i] - o[i]).normalize());
+                let end: [f32; 8] = std::array::from_fn(|i| 2.0 * (aim[i] - o[i]).length());
+                let (o, d, end) = (
+                    Vec3x8::from_lanes(&o),
+                    Vec3x8::from_lanes(&d),
+                    F8::from(end),
+                );
+                let start = F8::splat(0.01);
+                let got = march_x8_skipping(&room, &space, o, d, start, end, 0xff, &settings);
+                let all = march_x8_between(&room, o, d, start, end, 0xff, &settings);
+                for (g, a) in got.results.iter().zip(&all.results) {
+                    if g.outcome == Outcome::Hit && g.steps == 0 {
+                        // Skipped as blocked: the march through it is blocked too.
+                        blocked += 1;
+                        assert!(matches!(a.outcome, Outcome::Hit | Outcome::Inside), "{a:?}");
+                    }
+                }
+            }
+        }
+        assert!(blocked > 1000, "{blocked}");
     }
 }
