@@ -213,10 +213,10 @@ impl LocalBounds {
         self.tile
     }
 
-    /// The tile under `(x, z)` as `(index, horizontal distance to the edge of its 3 × 3
-    /// neighbourhood)`, or `None` outside the grid.
+    /// The tile under `(x, z)`, or `None` outside the grid (or at a NaN).
     #[inline]
-    fn locate(&self, x: f32, z: f32) -> Option<(usize, f32)> {
+    #[must_use]
+    pub fn locate(&self, x: f32, z: f32) -> Option<TileCell> {
         let fx = (x - self.x0) * self.inv_tile;
         let fz = (z - self.z0) * self.inv_tile;
         // Also false for NaN.
@@ -229,14 +229,18 @@ impl LocalBounds {
         );
         let (rx, rz) = (fx - ix as f32, fz - iz as f32);
         let edge = 1.0 + rx.min(1.0 - rx).min(rz).min(1.0 - rz).max(0.0);
-        Some((iz * self.nx + ix, edge * self.tile))
+        Some(TileCell {
+            ix,
+            iz,
+            edge: edge * self.tile,
+        })
     }
 
     /// The upper bound of `h` over the tile under `(x, z)` (the global one outside the grid).
     #[must_use]
     pub fn top_at(&self, x: f32, z: f32) -> f32 {
         match self.locate(x, z) {
-            Some((i, _)) => self.tops[i],
+            Some(c) => self.tops[c.iz * self.nx + c.ix],
             None => self.terrain.max_height(),
         }
     }
@@ -246,7 +250,7 @@ impl LocalBounds {
     #[must_use]
     pub fn slope_at(&self, x: f32, z: f32) -> f32 {
         let inv = match self.locate(x, z) {
-            Some((i, _)) => self.tiles[i].inv_slope,
+            Some(c) => self.tiles[c.iz * self.nx + c.ix].inv_slope,
             None => return self.terrain.lipschitz(),
         };
         (1.0 / (inv * inv) - 1.0).max(0.0).sqrt()
@@ -259,13 +263,21 @@ impl LocalBounds {
     #[inline]
     #[must_use]
     pub fn refine(&self, p: Vec3, d: f32, height: Option<f32>) -> f32 {
+        match self.locate(p.x, p.z) {
+            Some(cell) => self.refine_in(cell, p, d, height),
+            None => d,
+        }
+    }
+
+    /// [`LocalBounds::refine`] with the tile under `p` already located.
+    #[inline]
+    #[must_use]
+    pub fn refine_in(&self, cell: TileCell, p: Vec3, d: f32, height: Option<f32>) -> f32 {
         if d.is_nan() {
             return d;
         }
-        let Some((i, edge)) = self.locate(p.x, p.z) else {
-            return d;
-        };
-        let t = self.tiles[i];
+        let t = self.tiles[cell.iz * self.nx + cell.ix];
+        let edge = cell.edge;
         let mut best = d;
         if p.y > t.top {
             best = best.max((p.y - t.top).min(edge));
@@ -279,98 +291,101 @@ impl LocalBounds {
     }
 }
 
+/// A tile of a [`LocalBounds`] grid under a point ([`LocalBounds::locate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TileCell {
+    ix: usize,
+    iz: usize,
+    /// The horizontal distance from the point to the edge of the 3 × 3 tiles around it.
+    edge: f32,
+}
+
 impl LocalBounds {
     /// How far the ray runs from `t` (through at most [`SKIP_TILES`] tiles) above the height
     /// bound of every tile it crosses: a segment with no ground (0 where `t` is below its
     /// tile's bound or outside the grid; infinite when the segment reaches `t_max` or the ray
-    /// climbs above the highest ground). Each
-    /// tile boundary is computed from the ray's origin, not accumulated.
+    /// climbs above the highest ground). Each tile boundary is computed from the ray's origin,
+    /// not accumulated.
     #[must_use]
     pub fn clear_ahead(&self, ray: &TileRay, t: f32, t_max: f32) -> f32 {
+        let (x, z) = (ray.origin.x + ray.dir.x * t, ray.origin.z + ray.dir.z * t);
+        self.clear_ahead_in(self.locate(x, z), ray, t, t_max)
+    }
+
+    /// [`LocalBounds::clear_ahead`] with the tile under the ray at `t` already located.
+    #[inline]
+    #[must_use]
+    pub fn clear_ahead_in(&self, cell: Option<TileCell>, ray: &TileRay, t: f32, t_max: f32) -> f32 {
         if ray.dir.y >= 0.0 && ray.origin.y + ray.dir.y * t > self.top {
             // Above all the ground and not coming down.
             return f32::INFINITY;
         }
-        let (x, z) = (ray.origin.x + ray.dir.x * t, ray.origin.z + ray.dir.z * t);
-        let Some((first, _)) = self.locate(x, z) else {
-            return 0.0;
-        };
-        let (mut ix, mut iz) = ((first % self.nx) as i64, (first / self.nx) as i64);
+        match cell {
+            Some(c) => self.walk(ray, t, t_max, c.ix, c.iz),
+            None => 0.0,
+        }
+    }
+
+    /// [`LocalBounds::clear_ahead`]'s walk from the tile `(ix, iz)` under the ray at `t`.
+    ///
+    /// A tight loop: the tile indices and the next edges' indices are small integers kept as
+    /// floats (exact), each step picks the nearer edge without a branch, and no boundary is
+    /// NaN (an axis the ray does not move in has its edges at infinity, [`TileRay::new`]),
+    /// so the plain comparisons are the NaN-safe minimum.
+    #[inline]
+    fn walk(&self, ray: &TileRay, t: f32, t_max: f32, ix: usize, iz: usize) -> f32 {
+        let (oy, dy) = (ray.origin.y, ray.dir.y);
+        let nx = self.nx as isize;
+        let (mut ix, mut iz) = (ix as isize, iz as isize);
+        // The far edges' tile indices, as floats.
+        let mut ex = ix as f32 + ray.ahead_x;
+        let mut ez = iz as f32 + ray.ahead_z;
+        let edge_x = |e: f32| (self.x0 + e * self.tile - ray.origin.x) * ray.inv_x + ray.far_x;
+        let edge_z = |e: f32| (self.z0 + e * self.tile - ray.origin.z) * ray.inv_z + ray.far_z;
+        let (mut tx, mut tz) = (edge_x(ex), edge_z(ez));
         let mut tc = t;
         for _ in 0..SKIP_TILES {
-            let top = self.tops[iz as usize * self.nx + ix as usize];
-            match self.cross_tile(ray, tc, t_max, top, (ix, iz)) {
-                Cross::Blocked => break,
-                Cross::Descend(d) => {
-                    tc = d;
-                    break;
-                }
-                Cross::Far => return f32::INFINITY,
-                Cross::Exit { t: exit, along_x } => {
-                    tc = exit;
-                    if along_x {
-                        ix += ray.step_x;
-                    } else {
-                        iz += ray.step_z;
-                    }
-                }
+            // In the grid: checked on entry and after every move.
+            let top = self.tops[(iz * nx + ix) as usize];
+            let y = oy + dy * tc;
+            if !(y > top) {
+                // At or below the tile's bound.
+                break;
             }
-            if ix < 0 || iz < 0 || ix >= self.nx as i64 || iz >= self.nz as i64 {
+            let along_x = tx < tz;
+            let mut exit = if along_x { tx } else { tz };
+            if !(exit < t_max) {
+                exit = t_max;
+            }
+            if dy < 0.0 && oy + dy * exit <= top {
+                // Down to the tile's bound inside the tile.
+                let down = tc + (y - top) / -dy;
+                tc = if down > tc { down } else { tc };
+                tc = if exit < tc { exit } else { tc };
+                break;
+            }
+            if exit >= t_max {
+                // Clear to the far limit: no ground before it.
+                return f32::INFINITY;
+            }
+            if exit > tc {
+                tc = exit;
+            }
+            if along_x {
+                ix += ray.step_x;
+                ex += ray.step_x as f32;
+                tx = edge_x(ex);
+            } else {
+                iz += ray.step_z;
+                ez += ray.step_z as f32;
+                tz = edge_z(ez);
+            }
+            if ix < 0 || iz < 0 || ix >= nx || iz >= self.nz as isize {
                 break;
             }
         }
         (tc - t).max(0.0)
     }
-
-    /// The ray from `tc` over the tile `(ix, iz)` with height bound `top`.
-    #[inline]
-    fn cross_tile(
-        &self,
-        ray: &TileRay,
-        tc: f32,
-        t_max: f32,
-        top: f32,
-        (ix, iz): (i64, i64),
-    ) -> Cross {
-        let y = ray.origin.y + ray.dir.y * tc;
-        if !(y > top) {
-            return Cross::Blocked;
-        }
-        // Where x and z reach the tile's far edges.
-        let tx = (self.x0 + (ix + ray.ahead_x) as f32 * self.tile - ray.origin.x) * ray.inv_x;
-        let tz = (self.z0 + (iz + ray.ahead_z) as f32 * self.tile - ray.origin.z) * ray.inv_z;
-        let exit = tx.min(tz).min(t_max);
-        if ray.dir.y < 0.0 && ray.origin.y + ray.dir.y * exit <= top {
-            // Down to the tile's bound inside the tile.
-            return Cross::Descend(tc.max(tc + (y - top) / -ray.dir.y).min(exit));
-        }
-        if exit >= t_max {
-            // Clear to the far limit: no ground before it.
-            return Cross::Far;
-        }
-        Cross::Exit {
-            t: tc.max(exit),
-            along_x: tx < tz,
-        }
-    }
-}
-
-/// How a ray leaves a tile of [`LocalBounds::clear_ahead`]'s walk.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Cross {
-    /// It starts at or below the tile's bound.
-    Blocked,
-    /// It comes down to the bound inside the tile, at this `t`.
-    Descend(f32),
-    /// It stays above up to the far limit.
-    Far,
-    /// It leaves the tile above the bound at `t`, through an edge of constant x (`along_x`) or z.
-    Exit {
-        /// Where it leaves.
-        t: f32,
-        /// Through an edge of constant x.
-        along_x: bool,
-    },
 }
 
 /// A ray set up for [`LocalBounds::clear_ahead`]: its inverse direction in x and z and which
@@ -381,26 +396,42 @@ pub struct TileRay {
     dir: Vec3,
     inv_x: f32,
     inv_z: f32,
-    step_x: i64,
-    step_z: i64,
-    ahead_x: i64,
-    ahead_z: i64,
+    /// Infinite where the ray does not move in x (its edges are never reached), else 0.
+    far_x: f32,
+    far_z: f32,
+    step_x: isize,
+    step_z: isize,
+    ahead_x: f32,
+    ahead_z: f32,
 }
 
 impl TileRay {
-    /// Set up `ray` (a zero x or z direction never reaches a tile edge in that axis).
+    /// Set up `ray`. An axis whose direction has no finite inverse (zero or subnormal: it moves
+    /// less than 1e-30 over any `t` the march reaches, inside the margin the tile bounds
+    /// carry) never reaches a tile edge.
     #[must_use]
     pub fn new(ray: &Ray) -> TileRay {
-        let inv = |d: f32| if d == 0.0 { f32::INFINITY } else { 1.0 / d };
+        // (inverse, bias): the bias makes the edge infinite and the inverse keeps it non-NaN.
+        let inv = |d: f32| {
+            let i = 1.0 / d;
+            if i.is_finite() {
+                (i, 0.0)
+            } else {
+                (0.0, f32::INFINITY)
+            }
+        };
+        let ((inv_x, far_x), (inv_z, far_z)) = (inv(ray.dir.x), inv(ray.dir.z));
         TileRay {
             origin: ray.origin,
             dir: ray.dir,
-            inv_x: inv(ray.dir.x),
-            inv_z: inv(ray.dir.z),
+            inv_x,
+            inv_z,
+            far_x,
+            far_z,
             step_x: if ray.dir.x > 0.0 { 1 } else { -1 },
             step_z: if ray.dir.z > 0.0 { 1 } else { -1 },
-            ahead_x: i64::from(ray.dir.x > 0.0),
-            ahead_z: i64::from(ray.dir.z > 0.0),
+            ahead_x: f32::from(u8::from(ray.dir.x > 0.0)),
+            ahead_z: f32::from(u8::from(ray.dir.z > 0.0)),
         }
     }
 }

@@ -451,9 +451,13 @@ pub fn march_local_relaxed_x8(
             if running & (1 << i) == 0 {
                 continue;
             }
-            let d = match bounds {
-                Some(g) => g.refine(p[i], b.bound[i], b.full[i].then_some(b.height[i])),
-                None => b.bound[i],
+            // The tile under the point, located once for the bound and the walk.
+            let cell = bounds.and_then(|g| g.locate(p[i].x, p[i].z));
+            let d = match (bounds, cell) {
+                (Some(g), Some(c)) => {
+                    g.refine_in(c, p[i], b.bound[i], b.full[i].then_some(b.height[i]))
+                }
+                _ => b.bound[i],
             };
             evals[i] += 1;
             let mut stop = |r: MarchResult, running: &mut u8| {
@@ -516,7 +520,8 @@ pub fn march_local_relaxed_x8(
             // its end the ground may be near).
             let safe = match bounds {
                 Some(g) => sphere.max(
-                    g.clear_ahead(&tile_rays[i], t[i], max_distance[i]) * settings.step_factor,
+                    g.clear_ahead_in(cell, &tile_rays[i], t[i], max_distance[i])
+                        * settings.step_factor,
                 ),
                 None => sphere,
             };
