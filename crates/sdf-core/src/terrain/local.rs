@@ -36,6 +36,7 @@
 //! global bound stands alone.
 
 use glam::Vec3;
+use wide::{f32x8, CmpGt, CmpGe, CmpLt};
 
 use crate::ray::Ray;
 
@@ -288,6 +289,86 @@ impl LocalBounds {
             }
         }
         best
+    }
+}
+
+impl LocalBounds {
+    /// [`LocalBounds::locate`] and [`LocalBounds::refine_in`] of eight points in lanes (`d`,
+    /// `height`: each lane's bound and `h(p)` where `full`), lane `i` equal to the scalar
+    /// forms of point `i`: the tile arithmetic in lanes, only the tiles' loads one by one.
+    /// Lanes outside `active`, or outside the grid, keep `d` and have no cell.
+    #[must_use]
+    pub(crate) fn refine_x8(
+        &self,
+        (x, y, z): (f32x8, f32x8, f32x8),
+        d: &[f32; 8],
+        full: &[bool; 8],
+        height: &[f32; 8],
+        active: u8,
+    ) -> ([f32; 8], [Option<TileCell>; 8]) {
+        let fx = (x - f32x8::splat(self.x0)) * f32x8::splat(self.inv_tile);
+        let fz = (z - f32x8::splat(self.z0)) * f32x8::splat(self.inv_tile);
+        let (nx, nz) = (self.nx as f32, self.nz as f32);
+        // Also false for NaN.
+        let inside = fx.cmp_ge(f32x8::ZERO)
+            & fz.cmp_ge(f32x8::ZERO)
+            & fx.cmp_lt(f32x8::splat(nx))
+            & fz.cmp_lt(f32x8::splat(nz));
+        let inside = inside.move_mask() as u8 & active;
+        let mut out = (*d, [None; 8]);
+        if inside == 0 {
+            return out;
+        }
+        // The truncations of the scalar `as usize` (the lanes are non-negative), clamped.
+        let ixf = fx.fast_trunc_int().round_float().fast_min(f32x8::splat(nx - 1.0));
+        let izf = fz.fast_trunc_int().round_float().fast_min(f32x8::splat(nz - 1.0));
+        let (rx, rz) = (fx - ixf, fz - izf);
+        let one = f32x8::ONE;
+        let edge = (one
+            + rx.fast_min(one - rx)
+                .fast_min(rz)
+                .fast_min(one - rz)
+                .fast_max(f32x8::ZERO))
+            * f32x8::splat(self.tile);
+        let (ixs, izs, edges) = (ixf.to_array(), izf.to_array(), edge.to_array());
+        let (mut tops, mut inv) = ([f32::INFINITY; 8], [0.0_f32; 8]);
+        // Lanes with a full height (for the slope bound), all ones.
+        let mut slope_lanes = [0.0_f32; 8];
+        for i in 0..8 {
+            if inside & (1 << i) != 0 {
+                let cell = TileCell {
+                    ix: ixs[i] as usize,
+                    iz: izs[i] as usize,
+                    edge: edges[i],
+                };
+                let tile = self.tiles[cell.iz * self.nx + cell.ix];
+                (tops[i], inv[i]) = (tile.top, tile.inv_slope);
+                if full[i] {
+                    slope_lanes[i] = f32::from_bits(u32::MAX);
+                }
+                out.1[i] = Some(cell);
+            }
+        }
+        let dv = f32x8::from(*d);
+        let top = f32x8::from(tops);
+        let h = f32x8::from(*height);
+        // Where the lanes compare true nothing is NaN, so the fast min and max are the
+        // scalar ones.
+        let over_top = y.cmp_gt(top);
+        let mut best = over_top.blend(dv.fast_max((y - top).fast_min(edge)), dv);
+        let over_ground = y.cmp_gt(h) & f32x8::from(slope_lanes);
+        best = over_ground.blend(
+            best.fast_max(((y - h) * f32x8::from(inv)).fast_min(edge)),
+            best,
+        );
+        // A NaN bound stays NaN.
+        let best = dv.is_nan().blend(dv, best).to_array();
+        for i in 0..8 {
+            if inside & (1 << i) != 0 {
+                out.0[i] = best[i];
+            }
+        }
+        out
     }
 }
 

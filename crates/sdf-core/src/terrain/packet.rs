@@ -15,7 +15,7 @@
 //! caller checks, else the lanes go one by one through the scalar code).
 
 use glam::Vec3;
-use wide::{f32x8, i32x8, CmpGt, CmpLe};
+use wide::{f32x8, i32x8, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
@@ -38,6 +38,13 @@ fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
     let up = t.cmp_gt(x);
     let f = t - (up & f32x8::ONE);
     (f, f.fast_trunc_int())
+}
+
+/// All ones in the lanes of `active` (bit `i` for lane `i`), zero elsewhere.
+#[inline(always)]
+fn lane_mask(active: u8) -> f32x8 {
+    let bits = i32x8::splat(i32::from(active)) & i32x8::from([1, 2, 4, 8, 16, 32, 64, 128]);
+    bytemuck::cast(bits.cmp_eq(i32x8::from([1, 2, 4, 8, 16, 32, 64, 128])))
 }
 
 /// The hash's finishing rounds (`hash2` after the two multiplied coordinates are xored).
@@ -97,11 +104,17 @@ impl OctaveWalk {
     /// The first octave of `fbm` at the points `(xs[i], zs[i])`.
     #[inline(always)]
     fn new(fbm: &crate::noise::Fbm, xs: [f32; TERRAIN_LANES], zs: [f32; TERRAIN_LANES]) -> Self {
+        Self::from_lanes(fbm, f32x8::from(xs), f32x8::from(zs))
+    }
+
+    /// [`OctaveWalk::new`] of points already in lanes.
+    #[inline(always)]
+    fn from_lanes(fbm: &crate::noise::Fbm, x: f32x8, z: f32x8) -> Self {
         let freq = f32x8::splat(fbm.frequency);
         let step = fbm.rotation * fbm.lacunarity;
         OctaveWalk {
-            qx: f32x8::from(xs) * freq,
-            qz: f32x8::from(zs) * freq,
+            qx: x * freq,
+            qz: z * freq,
             m00: f32x8::splat(step.x_axis.x),
             m10: f32x8::splat(step.x_axis.y),
             m01: f32x8::splat(step.y_axis.x),
@@ -145,56 +158,48 @@ impl FbmTerrain {
     /// outside `active` (bit `i` for lane `i`) are not evaluated (their entries are 0).
     #[must_use]
     pub fn distance_bound_x8(&self, p: &[Vec3; TERRAIN_LANES], active: u8) -> BoundX8 {
+        let x = f32x8::from(p.map(|q| q.x));
+        let y = f32x8::from(p.map(|q| q.y));
+        let z = f32x8::from(p.map(|q| q.z));
+        self.distance_bound_lanes(x, y, z, active)
+    }
+
+    /// [`FbmTerrain::distance_bound_x8`] of points already in lanes (what the march keeps):
+    /// the lanes outside `active` may hold anything, even NaN; they count as settled from
+    /// the start, so they never hold the octave loop up, and their entries are 0.
+    #[must_use]
+    pub(crate) fn distance_bound_lanes(&self, x: f32x8, y: f32x8, z: f32x8, active: u8) -> BoundX8 {
         let mut out = BoundX8 {
             bound: [0.0; TERRAIN_LANES],
             full: [false; TERRAIN_LANES],
             height: [0.0; TERRAIN_LANES],
         };
+        if active == 0 {
+            return out;
+        }
         let fbm = self.fbm();
         let n = fbm.octaves as usize;
-        // The lattice coordinates of the last octave stay below the lane floor's limit?
-        let top_scale = self.reach();
-        let mut reach = 0.0_f32;
-        let mut xs = [0.0_f32; TERRAIN_LANES];
-        let mut ys = [0.0_f32; TERRAIN_LANES];
-        let mut zs = [0.0_f32; TERRAIN_LANES];
-        let mut first = None;
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) != 0 {
-                first.get_or_insert(i);
-                let (x, y, z) = (p[i].x, p[i].y, p[i].z);
-                reach = reach.max(x.abs() + z.abs());
-                if !(x.is_finite() && y.is_finite() && z.is_finite()) {
-                    // A NaN or infinite point goes through the scalar code.
-                    reach = f32::INFINITY;
-                }
-                (xs[i], ys[i], zs[i]) = (x, y, z);
-            }
-        }
-        let Some(first) = first else {
-            return out;
-        };
-        if !(reach * top_scale < FLOOR_LIMIT) {
-            for (i, q) in p.iter().enumerate() {
+        // The lattice coordinates of the last octave stay below the lane floor's limit, and
+        // every point is finite? (False for NaN; an infinite y makes `|y| < ∞` false.)
+        let inside = ((x.abs() + z.abs()) * f32x8::splat(self.reach()))
+            .cmp_lt(f32x8::splat(FLOOR_LIMIT))
+            & y.abs().cmp_lt(f32x8::splat(f32::INFINITY));
+        if (inside.move_mask() as u8) & active != active {
+            let (xs, ys, zs) = (x.to_array(), y.to_array(), z.to_array());
+            for i in 0..TERRAIN_LANES {
                 if active & (1 << i) != 0 {
-                    out.bound[i] = self.distance_bound(*q);
+                    out.bound[i] = self.distance_bound(Vec3::new(xs[i], ys[i], zs[i]));
                 }
             }
             return out;
-        }
-        // Inactive lanes repeat an active one (their results are dropped).
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) == 0 {
-                (xs[i], ys[i], zs[i]) = (xs[first], ys[first], zs[first]);
-            }
         }
         let base = self.base();
-        let y = f32x8::from(ys) - f32x8::splat(base);
+        let y = y - f32x8::splat(base);
         let mut best = y - f32x8::splat(self.max_abs());
-        let mut walk = OctaveWalk::new(fbm, xs, zs);
+        let mut walk = OctaveWalk::from_lanes(fbm, x, z);
         let mut h = f32x8::ZERO;
-        // Lanes whose bound is settled (all ones).
-        let mut done = f32x8::ZERO;
+        // Lanes whose bound is settled (all ones), the inactive ones from the start.
+        let mut done = !lane_mask(active);
         let (tail, inv_slope) = self.prefix_constants();
         for k in 0..n {
             // A settled lane's `h` is no longer needed (it is not `full`).
@@ -214,9 +219,10 @@ impl FbmTerrain {
             walk.advance();
         }
         let mask = done.move_mask();
+        let lanes = lane_mask(active);
         let height = f32x8::splat(base) + h;
-        out.bound = best.to_array();
-        out.height = height.to_array();
+        out.bound = (lanes & best).to_array();
+        out.height = (lanes & height).to_array();
         for i in 0..TERRAIN_LANES {
             out.full[i] = mask & (1 << i) == 0;
         }
@@ -440,25 +446,32 @@ pub fn march_local_relaxed_x8(
     let mut t_prev = [0.0_f32; TERRAIN_LANES];
     let mut safe_prev = [0.0_f32; TERRAIN_LANES];
     let mut taken = [0.0_f32; TERRAIN_LANES];
+    // The rays in lanes: each step's points are `origin + t · dir` lane-wise, as `Ray::at`.
+    let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
+    let (ox, oy, oz) = (
+        lanes(|r| r.origin.x),
+        lanes(|r| r.origin.y),
+        lanes(|r| r.origin.z),
+    );
+    let (dx, dy, dz) = (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z));
     while running != 0 && step <= settings.max_steps {
+        let tv = f32x8::from(t);
+        let (x, y, z) = (ox + tv * dx, oy + tv * dy, oz + tv * dz);
+        let b = field.distance_bound_lanes(x, y, z, running);
+        let (xs, ys, zs) = (x.to_array(), y.to_array(), z.to_array());
         for i in 0..TERRAIN_LANES {
-            if running & (1 << i) != 0 {
-                p[i] = rays[i].at(t[i]);
-            }
+            p[i] = Vec3::new(xs[i], ys[i], zs[i]);
         }
-        let b = field.distance_bound_x8(&p, running);
+        // The local bounds and the tiles under the points, in lanes.
+        let (refined, cells) = match bounds {
+            Some(g) => g.refine_x8((x, y, z), &b.bound, &b.full, &b.height, running),
+            None => (b.bound, [None; TERRAIN_LANES]),
+        };
         for i in 0..TERRAIN_LANES {
             if running & (1 << i) == 0 {
                 continue;
             }
-            // The tile under the point, located once for the bound and the walk.
-            let cell = bounds.and_then(|g| g.locate(p[i].x, p[i].z));
-            let d = match (bounds, cell) {
-                (Some(g), Some(c)) => {
-                    g.refine_in(c, p[i], b.bound[i], b.full[i].then_some(b.height[i]))
-                }
-                _ => b.bound[i],
-            };
+            let (d, cell) = (refined[i], cells[i]);
             evals[i] += 1;
             let mut stop = |r: MarchResult, running: &mut u8| {
                 out[i] = r;
