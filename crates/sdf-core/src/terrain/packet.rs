@@ -101,15 +101,9 @@ struct OctaveWalk {
 }
 
 impl OctaveWalk {
-    /// The first octave of `fbm` at the points `(xs[i], zs[i])`.
+    /// The first octave of `fbm` at the points in the lanes of `x` and `z`.
     #[inline(always)]
-    fn new(fbm: &crate::noise::Fbm, xs: [f32; TERRAIN_LANES], zs: [f32; TERRAIN_LANES]) -> Self {
-        Self::from_lanes(fbm, f32x8::from(xs), f32x8::from(zs))
-    }
-
-    /// [`OctaveWalk::new`] of points already in lanes.
-    #[inline(always)]
-    fn from_lanes(fbm: &crate::noise::Fbm, x: f32x8, z: f32x8) -> Self {
+    fn new(fbm: &crate::noise::Fbm, x: f32x8, z: f32x8) -> Self {
         let freq = f32x8::splat(fbm.frequency);
         let step = fbm.rotation * fbm.lacunarity;
         OctaveWalk {
@@ -196,7 +190,7 @@ impl FbmTerrain {
         let base = self.base();
         let y = y - f32x8::splat(base);
         let mut best = y - f32x8::splat(self.max_abs());
-        let mut walk = OctaveWalk::from_lanes(fbm, x, z);
+        let mut walk = OctaveWalk::new(fbm, x, z);
         let mut h = f32x8::ZERO;
         // Lanes whose bound is settled (all ones), the inactive ones from the start.
         let mut done = !lane_mask(active);
@@ -240,49 +234,38 @@ impl FbmTerrain {
         z: &[f32; TERRAIN_LANES],
         active: u8,
     ) -> [f32; TERRAIN_LANES] {
-        let mut out = [0.0; TERRAIN_LANES];
-        let mut first = None;
-        let mut reach = 0.0_f32;
-        let (mut xs, mut zs) = (*x, *z);
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) != 0 {
-                first.get_or_insert(i);
-                reach = reach.max(x[i].abs() + z[i].abs());
-                if !(x[i].is_finite() && z[i].is_finite()) {
-                    reach = f32::INFINITY;
-                }
-            }
+        let h = self.height_lanes(f32x8::from(*x), f32x8::from(*z), active);
+        (lane_mask(active) & h).to_array()
+    }
+
+    /// [`FbmTerrain::height_x8`] of points already in lanes; the lanes outside `active` may
+    /// hold anything (their heights are anything).
+    #[must_use]
+    pub(crate) fn height_lanes(&self, x: f32x8, z: f32x8, active: u8) -> f32x8 {
+        if active == 0 {
+            return f32x8::ZERO;
         }
-        let Some(first) = first else {
-            return out;
-        };
-        if !(reach * self.reach() < FLOOR_LIMIT) {
+        // Below the lane floor's limit in every octave? (False for NaN and infinities.)
+        let inside = ((x.abs() + z.abs()) * f32x8::splat(self.reach()))
+            .cmp_lt(f32x8::splat(FLOOR_LIMIT));
+        if (inside.move_mask() as u8) & active != active {
+            let (xs, zs) = (x.to_array(), z.to_array());
+            let mut out = [0.0; TERRAIN_LANES];
             for i in 0..TERRAIN_LANES {
                 if active & (1 << i) != 0 {
-                    out[i] = self.height(x[i], z[i]);
+                    out[i] = self.height(xs[i], zs[i]);
                 }
             }
-            return out;
-        }
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) == 0 {
-                (xs[i], zs[i]) = (x[first], z[first]);
-            }
+            return f32x8::from(out);
         }
         let fbm = self.fbm();
-        let mut walk = OctaveWalk::new(fbm, xs, zs);
+        let mut walk = OctaveWalk::new(fbm, x, z);
         let mut h = f32x8::ZERO;
         for _ in 0..fbm.octaves {
             h += walk.term();
             walk.advance();
         }
-        let height = (f32x8::splat(self.base()) + h).to_array();
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) != 0 {
-                out[i] = height[i];
-            }
-        }
-        out
+        f32x8::splat(self.base()) + h
     }
 }
 
@@ -298,59 +281,67 @@ pub fn terrain_shadow_x8(
     max_steps: u32,
     active: u8,
 ) -> [(f32, u32); TERRAIN_LANES] {
-    let top = field.max_height();
-    let mut out = [(1.0, 0); TERRAIN_LANES];
-    let mut res = [1.0_f32; TERRAIN_LANES];
-    let mut t = [0.02_f32; TERRAIN_LANES];
-    let mut evals = [0_u32; TERRAIN_LANES];
-    let mut running = active;
-    let mut dark = 0_u8;
-    let mut px = [0.0_f32; TERRAIN_LANES];
-    let mut pz = [0.0_f32; TERRAIN_LANES];
-    let mut py = [0.0_f32; TERRAIN_LANES];
+    // Every lane's state in lanes; a lane's arithmetic is the scalar loop's, in its order.
+    let top = f32x8::splat(field.max_height());
+    let lanes = |f: fn(&Vec3) -> f32| f32x8::from(origins.each_ref().map(f));
+    let (ox, oy, oz) = (lanes(|o| o.x), lanes(|o| o.y), lanes(|o| o.z));
+    let (lx, ly, lz) = (
+        f32x8::splat(to_light.x),
+        f32x8::splat(to_light.y),
+        f32x8::splat(to_light.z),
+    );
+    let (kv, limit) = (f32x8::splat(k), f32x8::splat(1e-3));
+    let (half, base_step, per_t) = (
+        f32x8::splat(0.5),
+        f32x8::splat(0.02),
+        f32x8::splat(0.005),
+    );
+    let mut res = f32x8::ONE;
+    let mut t = f32x8::splat(0.02);
+    let mut evals = i32x8::ZERO;
+    // Running and dark lanes, all ones.
+    let mut running = lane_mask(active);
+    let mut dark = f32x8::ZERO;
     for _ in 0..max_steps {
+        let (px, py, pz) = (ox + lx * t, oy + ly * t, oz + lz * t);
         // Lanes above the highest ground are lit (up to their penumbra).
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) != 0 {
-                let p = origins[i] + to_light * t[i];
-                if p.y > top {
-                    running &= !(1 << i);
-                    continue;
-                }
-                (px[i], py[i], pz[i]) = (p.x, p.y, p.z);
-            }
-        }
-        if running == 0 {
+        running = running & !py.cmp_gt(top);
+        let mask = running.move_mask() as u8;
+        if mask == 0 {
             break;
         }
-        let h = field.height_x8(&px, &pz, running);
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            evals[i] += 1;
-            let gap = py[i] - h[i];
-            if gap < 0.0 {
-                dark |= 1 << i;
-                running &= !(1 << i);
-                continue;
-            }
-            res[i] = res[i].min(k * gap / t[i]);
-            if res[i] < 1e-3 {
-                dark |= 1 << i;
-                running &= !(1 << i);
-                continue;
-            }
-            t[i] += (0.5 * gap).max(0.02 + 0.005 * t[i]);
-        }
+        let h = field.height_lanes(px, pz, mask);
+        evals += bytemuck::cast::<f32x8, i32x8>(running) & i32x8::ONE;
+        let gap = py - h;
+        let below = running & gap.cmp_lt(f32x8::ZERO);
+        dark |= below;
+        running = running & !below;
+        // `res.min(c)` and `a.max(b)` of the scalar loop take the other value at a NaN.
+        let c = kv * gap / t;
+        let m = c.is_nan().blend(res, res.fast_min(c));
+        res = running.blend(m, res);
+        let faint = running & res.cmp_lt(limit);
+        dark |= faint;
+        running = running & !faint;
+        let a = half * gap;
+        let b = base_step + per_t * t;
+        let step = a.is_nan().blend(b, a.fast_max(b));
+        t = running.blend(t + step, t);
     }
+    let (res, evals, dark) = (
+        res.to_array(),
+        evals.to_array(),
+        dark.move_mask() as u8,
+    );
+    let mut out = [(1.0, 0); TERRAIN_LANES];
     // Lanes that left the loop lit: above the top, or out of steps.
     for i in 0..TERRAIN_LANES {
         if active & (1 << i) != 0 {
+            let n = evals[i] as u32;
             out[i] = if dark & (1 << i) != 0 {
-                (0.0, evals[i])
+                (0.0, n)
             } else {
-                (super::smoothstep(0.0, 1.0, res[i]), evals[i])
+                (super::smoothstep(0.0, 1.0, res[i]), n)
             };
         }
     }
