@@ -137,7 +137,15 @@ fn clear_segments_stay_above_the_ground() {
             3.0 + lcg(&mut s) * 5.0,
             lcg(&mut s) * 100.0,
         );
-        let dir = Vec3::new(lcg(&mut s) - 0.5, -0.4 * lcg(&mut s), lcg(&mut s) - 0.5);
+        let mut dir = Vec3::new(lcg(&mut s) - 0.5, -0.4 * lcg(&mut s), lcg(&mut s) - 0.5);
+        // Some rays move in one horizontal axis only (or barely in the other): their edges
+        // in the other axis are never reached.
+        match rays % 10 {
+            1 => dir.x = 0.0,
+            2 => dir.z = 0.0,
+            3 => dir.z = 1e-39,
+            _ => {}
+        }
         let Some(ray) = Ray::new(origin, dir) else {
             continue;
         };

@@ -58,9 +58,16 @@ fn bound_of_eight_points_is_the_scalar_bound() {
             } else {
                 0xff
             };
+            // Lanes outside `active` may hold anything: they change nothing and read 0.
+            for (i, q) in p.iter_mut().enumerate() {
+                if active & (1 << i) == 0 && round % 2 == 0 {
+                    *q = Vec3::splat(f32::NAN);
+                }
+            }
             let b = f.distance_bound_x8(&p, active);
             for (i, &q) in p.iter().enumerate() {
                 if active & (1 << i) == 0 {
+                    assert_eq!((b.bound[i], b.height[i], b.full[i]), (0.0, 0.0, false));
                     continue;
                 }
                 let want = f.distance_bound(q);
@@ -217,6 +224,10 @@ fn heights_and_shadows_of_eight_points_are_the_scalar_ones() {
             x[i] = (lcg(&mut s) - 0.5) * scale;
             z[i] = (lcg(&mut s) - 0.5) * scale;
             o[i] = Vec3::new(x[i], f.height(x[i], z[i]) + 0.002 + lcg(&mut s) * 0.3, z[i]);
+        }
+        if round % 40 == 0 {
+            // A NaN origin: the scalar loop steps on by its minimum step (lit).
+            o[round / 40 % TERRAIN_LANES] = Vec3::splat(f32::NAN);
         }
         let active = if round % 3 == 0 {
             (lcg(&mut s) * 255.0) as u8

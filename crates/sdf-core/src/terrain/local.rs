@@ -36,13 +36,15 @@
 //! global bound stands alone.
 
 use glam::Vec3;
-use wide::{f32x8, CmpGt, CmpGe, CmpLt};
-
-use crate::ray::Ray;
 
 use crate::noise::{hash2, NOISE_GRADIENT_BOUND};
 
 use super::{FbmTerrain, HeightField};
+
+mod lanes;
+mod walk;
+
+pub use walk::TileRay;
 
 /// Most lattice cells an octave's box may cross before the octave takes its global bounds.
 pub const CELL_LIMIT: usize = 16;
@@ -292,85 +294,6 @@ impl LocalBounds {
     }
 }
 
-impl LocalBounds {
-    /// [`LocalBounds::locate`] and [`LocalBounds::refine_in`] of eight points in lanes (`d`,
-    /// `height`: each lane's bound and `h(p)` where `full`), lane `i` equal to the scalar
-    /// forms of point `i`: the tile arithmetic in lanes, only the tiles' loads one by one.
-    /// Lanes outside `active`, or outside the grid, keep `d` and have no cell.
-    #[must_use]
-    pub(crate) fn refine_x8(
-        &self,
-        (x, y, z): (f32x8, f32x8, f32x8),
-        d: &[f32; 8],
-        full: &[bool; 8],
-        height: &[f32; 8],
-        active: u8,
-    ) -> ([f32; 8], [Option<TileCell>; 8]) {
-        let fx = (x - f32x8::splat(self.x0)) * f32x8::splat(self.inv_tile);
-        let fz = (z - f32x8::splat(self.z0)) * f32x8::splat(self.inv_tile);
-        let (nx, nz) = (self.nx as f32, self.nz as f32);
-        // Also false for NaN.
-        let inside = fx.cmp_ge(f32x8::ZERO)
-            & fz.cmp_ge(f32x8::ZERO)
-            & fx.cmp_lt(f32x8::splat(nx))
-            & fz.cmp_lt(f32x8::splat(nz));
-        let inside = inside.move_mask() as u8 & active;
-        let mut out = (*d, [None; 8]);
-        if inside == 0 {
-            return out;
-        }
-        // The truncations of the scalar `as usize` (the lanes are non-negative), clamped.
-        let ixf = fx.fast_trunc_int().round_float().fast_min(f32x8::splat(nx - 1.0));
-        let izf = fz.fast_trunc_int().round_float().fast_min(f32x8::splat(nz - 1.0));
-        let (rx, rz) = (fx - ixf, fz - izf);
-        let one = f32x8::ONE;
-        let edge = (one
-            + rx.fast_min(one - rx)
-                .fast_min(rz)
-                .fast_min(one - rz)
-                .fast_max(f32x8::ZERO))
-            * f32x8::splat(self.tile);
-        let (ixs, izs, edges) = (ixf.to_array(), izf.to_array(), edge.to_array());
-        let (mut tops, mut inv) = ([f32::INFINITY; 8], [0.0_f32; 8]);
-        // Lanes with a full height (for the slope bound), all ones.
-        let mut slope_lanes = [0.0_f32; 8];
-        for i in 0..8 {
-            if inside & (1 << i) != 0 {
-                let cell = TileCell {
-                    ix: ixs[i] as usize,
-                    iz: izs[i] as usize,
-                    edge: edges[i],
-                };
-                let tile = self.tiles[cell.iz * self.nx + cell.ix];
-                (tops[i], inv[i]) = (tile.top, tile.inv_slope);
-                if full[i] {
-                    slope_lanes[i] = f32::from_bits(u32::MAX);
-                }
-                out.1[i] = Some(cell);
-            }
-        }
-        let dv = f32x8::from(*d);
-        let top = f32x8::from(tops);
-        let h = f32x8::from(*height);
-        // Where the lanes compare true nothing is NaN, so the fast min and max are the
-        // scalar ones.
-        let over_top = y.cmp_gt(top);
-        let mut best = over_top.blend(dv.fast_max((y - top).fast_min(edge)), dv);
-        let over_ground = y.cmp_gt(h) & f32x8::from(slope_lanes);
-        best = over_ground.blend(
-            best.fast_max(((y - h) * f32x8::from(inv)).fast_min(edge)),
-            best,
-        );
-        // A NaN bound stays NaN.
-        let best = dv.is_nan().blend(dv, best).to_array();
-        for i in 0..8 {
-            if inside & (1 << i) != 0 {
-                out.0[i] = best[i];
-            }
-        }
-        out
-    }
-}
 
 /// A tile of a [`LocalBounds`] grid under a point ([`LocalBounds::locate`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -381,141 +304,6 @@ pub struct TileCell {
     edge: f32,
 }
 
-impl LocalBounds {
-    /// How far the ray runs from `t` (through at most [`SKIP_TILES`] tiles) above the height
-    /// bound of every tile it crosses: a segment with no ground (0 where `t` is below its
-    /// tile's bound or outside the grid; infinite when the segment reaches `t_max` or the ray
-    /// climbs above the highest ground). Each tile boundary is computed from the ray's origin,
-    /// not accumulated.
-    #[must_use]
-    pub fn clear_ahead(&self, ray: &TileRay, t: f32, t_max: f32) -> f32 {
-        let (x, z) = (ray.origin.x + ray.dir.x * t, ray.origin.z + ray.dir.z * t);
-        self.clear_ahead_in(self.locate(x, z), ray, t, t_max)
-    }
-
-    /// [`LocalBounds::clear_ahead`] with the tile under the ray at `t` already located.
-    #[inline]
-    #[must_use]
-    pub fn clear_ahead_in(&self, cell: Option<TileCell>, ray: &TileRay, t: f32, t_max: f32) -> f32 {
-        if ray.dir.y >= 0.0 && ray.origin.y + ray.dir.y * t > self.top {
-            // Above all the ground and not coming down.
-            return f32::INFINITY;
-        }
-        match cell {
-            Some(c) => self.walk(ray, t, t_max, c.ix, c.iz),
-            None => 0.0,
-        }
-    }
-
-    /// [`LocalBounds::clear_ahead`]'s walk from the tile `(ix, iz)` under the ray at `t`.
-    ///
-    /// A tight loop: the tile indices and the next edges' indices are small integers kept as
-    /// floats (exact), each step picks the nearer edge without a branch, and no boundary is
-    /// NaN (an axis the ray does not move in has its edges at infinity, [`TileRay::new`]),
-    /// so the plain comparisons are the NaN-safe minimum.
-    #[inline]
-    fn walk(&self, ray: &TileRay, t: f32, t_max: f32, ix: usize, iz: usize) -> f32 {
-        let (oy, dy) = (ray.origin.y, ray.dir.y);
-        let nx = self.nx as isize;
-        let (mut ix, mut iz) = (ix as isize, iz as isize);
-        // The far edges' tile indices, as floats.
-        let mut ex = ix as f32 + ray.ahead_x;
-        let mut ez = iz as f32 + ray.ahead_z;
-        let edge_x = |e: f32| (self.x0 + e * self.tile - ray.origin.x) * ray.inv_x + ray.far_x;
-        let edge_z = |e: f32| (self.z0 + e * self.tile - ray.origin.z) * ray.inv_z + ray.far_z;
-        let (mut tx, mut tz) = (edge_x(ex), edge_z(ez));
-        let mut tc = t;
-        for _ in 0..SKIP_TILES {
-            // In the grid: checked on entry and after every move.
-            let top = self.tops[(iz * nx + ix) as usize];
-            let y = oy + dy * tc;
-            if !(y > top) {
-                // At or below the tile's bound.
-                break;
-            }
-            let along_x = tx < tz;
-            let mut exit = if along_x { tx } else { tz };
-            if !(exit < t_max) {
-                exit = t_max;
-            }
-            if dy < 0.0 && oy + dy * exit <= top {
-                // Down to the tile's bound inside the tile.
-                let down = tc + (y - top) / -dy;
-                tc = if down > tc { down } else { tc };
-                tc = if exit < tc { exit } else { tc };
-                break;
-            }
-            if exit >= t_max {
-                // Clear to the far limit: no ground before it.
-                return f32::INFINITY;
-            }
-            if exit > tc {
-                tc = exit;
-            }
-            if along_x {
-                ix += ray.step_x;
-                ex += ray.step_x as f32;
-                tx = edge_x(ex);
-            } else {
-                iz += ray.step_z;
-                ez += ray.step_z as f32;
-                tz = edge_z(ez);
-            }
-            if ix < 0 || iz < 0 || ix >= nx || iz >= self.nz as isize {
-                break;
-            }
-        }
-        (tc - t).max(0.0)
-    }
-}
-
-/// A ray set up for [`LocalBounds::clear_ahead`]: its inverse direction in x and z and which
-/// way it crosses the tiles.
-#[derive(Clone, Copy, Debug)]
-pub struct TileRay {
-    origin: Vec3,
-    dir: Vec3,
-    inv_x: f32,
-    inv_z: f32,
-    /// Infinite where the ray does not move in x (its edges are never reached), else 0.
-    far_x: f32,
-    far_z: f32,
-    step_x: isize,
-    step_z: isize,
-    ahead_x: f32,
-    ahead_z: f32,
-}
-
-impl TileRay {
-    /// Set up `ray`. An axis whose direction has no finite inverse (zero or subnormal: it moves
-    /// less than 1e-30 over any `t` the march reaches, inside the margin the tile bounds
-    /// carry) never reaches a tile edge.
-    #[must_use]
-    pub fn new(ray: &Ray) -> TileRay {
-        // (inverse, bias): the bias makes the edge infinite and the inverse keeps it non-NaN.
-        let inv = |d: f32| {
-            let i = 1.0 / d;
-            if i.is_finite() {
-                (i, 0.0)
-            } else {
-                (0.0, f32::INFINITY)
-            }
-        };
-        let ((inv_x, far_x), (inv_z, far_z)) = (inv(ray.dir.x), inv(ray.dir.z));
-        TileRay {
-            origin: ray.origin,
-            dir: ray.dir,
-            inv_x,
-            inv_z,
-            far_x,
-            far_z,
-            step_x: if ray.dir.x > 0.0 { 1 } else { -1 },
-            step_z: if ray.dir.z > 0.0 { 1 } else { -1 },
-            ahead_x: f32::from(u8::from(ray.dir.x > 0.0)),
-            ahead_z: f32::from(u8::from(ray.dir.z > 0.0)),
-        }
-    }
-}
 
 /// `(upper bound of h, upper bound of |∇h|)` over the world box `x × z`.
 fn tile_bounds(terrain: &FbmTerrain, x: (f64, f64), z: (f64, f64)) -> (f32, f32) {
