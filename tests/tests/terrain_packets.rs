@@ -225,6 +225,10 @@ fn heights_and_shadows_of_eight_points_are_the_scalar_ones() {
             z[i] = (lcg(&mut s) - 0.5) * scale;
             o[i] = Vec3::new(x[i], f.height(x[i], z[i]) + 0.002 + lcg(&mut s) * 0.3, z[i]);
         }
+        if round == 1 {
+            // The lattice point -0 (whose floor is -0).
+            (x[3], z[3]) = (-0.0, -0.0);
+        }
         if round % 40 == 0 {
             // A NaN origin: the scalar loop steps on by its minimum step (lit).
             o[round / 40 % TERRAIN_LANES] = Vec3::splat(f32::NAN);

@@ -29,14 +29,19 @@ pub const TERRAIN_LANES: usize = 8;
 /// truncation is exact and `floor` is the truncation, one less where it rounded up.
 const FLOOR_LIMIT: f32 = 4_194_304.0; // 2^22
 
-/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`.
+/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`. With AVX one
+/// rounding instruction (`vroundps`, exact, and `-0` stays `-0` as in
+/// [`noise::floor`](crate::noise::floor)); else a truncation and a compare.
 #[inline(always)]
 fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
-    let ti = x.fast_trunc_int();
-    let t = ti.round_float();
-    // Where truncation rounded up (negative non-integers), step one down.
-    let up = t.cmp_gt(x);
-    let f = t - (up & f32x8::ONE);
+    #[cfg(target_feature = "avx")]
+    let f = x.floor();
+    #[cfg(not(target_feature = "avx"))]
+    let f = {
+        let t = x.fast_trunc_int().round_float();
+        // Where truncation rounded up (negative non-integers), step one down.
+        t - (t.cmp_gt(x) & f32x8::ONE)
+    };
     (f, f.fast_trunc_int())
 }
 
