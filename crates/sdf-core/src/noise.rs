@@ -321,11 +321,11 @@ pub fn fbm_tileable(p: Vec2, period: i32, octaves: u32, gain: f32) -> f32 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A small deterministic generator for sample points (no rand crate).
-    fn lcg(state: &mut u64) -> f32 {
+    pub(crate) fn lcg(state: &mut u64) -> f32 {
         *state = state
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);

@@ -90,15 +90,9 @@ mod tests {
     use glam::Vec3;
     use wide::f32x8;
 
+    use crate::noise::tests::lcg;
     use crate::scenes::TerrainScene;
     use crate::terrain::{HeightField, LocalBounds};
-
-    fn lcg(s: &mut u64) -> f32 {
-        *s = s
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        ((*s >> 40) as f32) / (1u64 << 24) as f32
-    }
 
     /// Every lane is the scalar `locate` and `refine` of its point: inside and outside the
     /// grid and at its border, above and below the tiles, with and without the full height,
