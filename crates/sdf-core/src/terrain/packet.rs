@@ -310,7 +310,7 @@ pub fn terrain_shadow_x8(
     for _ in 0..max_steps {
         let (px, py, pz) = (ox + lx * t, oy + ly * t, oz + lz * t);
         // Lanes above the highest ground are lit (up to their penumbra).
-        running = running & !py.cmp_gt(top);
+        running &= !py.cmp_gt(top);
         let mask = running.move_mask() as u8;
         if mask == 0 {
             break;
@@ -320,14 +320,14 @@ pub fn terrain_shadow_x8(
         let gap = py - h;
         let below = running & gap.cmp_lt(f32x8::ZERO);
         dark |= below;
-        running = running & !below;
+        running &= !below;
         // `res.min(c)` and `a.max(b)` of the scalar loop take the other value at a NaN.
         let c = kv * gap / t;
         let m = c.is_nan().blend(res, res.fast_min(c));
         res = running.blend(m, res);
         let faint = running & res.cmp_lt(limit);
         dark |= faint;
-        running = running & !faint;
+        running &= !faint;
         let a = half * gap;
         let b = base_step + per_t * t;
         let step = a.is_nan().blend(b, a.fast_max(b));

@@ -76,9 +76,9 @@ impl LocalBounds {
         );
         // A NaN bound stays NaN.
         let best = dv.is_nan().blend(dv, best).to_array();
-        for i in 0..8 {
+        for (i, (d, b)) in out.0.iter_mut().zip(best).enumerate() {
             if inside & (1 << i) != 0 {
-                out.0[i] = best[i];
+                *d = b;
             }
         }
         out
@@ -132,9 +132,9 @@ mod tests {
             } else {
                 0xff
             };
-            for i in 0..8 {
+            for (i, q) in p.iter_mut().enumerate() {
                 if active & (1 << i) == 0 {
-                    p[i] = Vec3::splat(f32::NAN);
+                    *q = Vec3::splat(f32::NAN);
                 }
             }
             let lanes = |f: fn(&Vec3) -> f32| f32x8::from(p.each_ref().map(f));
