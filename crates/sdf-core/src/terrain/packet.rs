@@ -15,7 +15,7 @@
 //! caller checks, else the lanes go one by one through the scalar code).
 
 use glam::Vec3;
-use wide::{f32x8, i32x8, CmpGt, CmpLe};
+use wide::{f32x8, i32x8, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
@@ -29,15 +29,27 @@ pub const TERRAIN_LANES: usize = 8;
 /// truncation is exact and `floor` is the truncation, one less where it rounded up.
 const FLOOR_LIMIT: f32 = 4_194_304.0; // 2^22
 
-/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`.
+/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`. With AVX one
+/// rounding instruction (`vroundps`, exact, and `-0` stays `-0` as in
+/// [`noise::floor`](crate::noise::floor)); else a truncation and a compare.
 #[inline(always)]
 fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
-    let ti = x.fast_trunc_int();
-    let t = ti.round_float();
-    // Where truncation rounded up (negative non-integers), step one down.
-    let up = t.cmp_gt(x);
-    let f = t - (up & f32x8::ONE);
+    #[cfg(target_feature = "avx")]
+    let f = x.floor();
+    #[cfg(not(target_feature = "avx"))]
+    let f = {
+        let t = x.fast_trunc_int().round_float();
+        // Where truncation rounded up (negative non-integers), step one down.
+        t - (t.cmp_gt(x) & f32x8::ONE)
+    };
     (f, f.fast_trunc_int())
+}
+
+/// All ones in the lanes of `active` (bit `i` for lane `i`), zero elsewhere.
+#[inline(always)]
+fn lane_mask(active: u8) -> f32x8 {
+    let bits = i32x8::splat(i32::from(active)) & i32x8::from([1, 2, 4, 8, 16, 32, 64, 128]);
+    bytemuck::cast(bits.cmp_eq(i32x8::from([1, 2, 4, 8, 16, 32, 64, 128])))
 }
 
 /// The hash's finishing rounds (`hash2` after the two multiplied coordinates are xored).
@@ -94,14 +106,14 @@ struct OctaveWalk {
 }
 
 impl OctaveWalk {
-    /// The first octave of `fbm` at the points `(xs[i], zs[i])`.
+    /// The first octave of `fbm` at the points in the lanes of `x` and `z`.
     #[inline(always)]
-    fn new(fbm: &crate::noise::Fbm, xs: [f32; TERRAIN_LANES], zs: [f32; TERRAIN_LANES]) -> Self {
+    fn new(fbm: &crate::noise::Fbm, x: f32x8, z: f32x8) -> Self {
         let freq = f32x8::splat(fbm.frequency);
         let step = fbm.rotation * fbm.lacunarity;
         OctaveWalk {
-            qx: f32x8::from(xs) * freq,
-            qz: f32x8::from(zs) * freq,
+            qx: x * freq,
+            qz: z * freq,
             m00: f32x8::splat(step.x_axis.x),
             m10: f32x8::splat(step.x_axis.y),
             m01: f32x8::splat(step.y_axis.x),
@@ -145,56 +157,48 @@ impl FbmTerrain {
     /// outside `active` (bit `i` for lane `i`) are not evaluated (their entries are 0).
     #[must_use]
     pub fn distance_bound_x8(&self, p: &[Vec3; TERRAIN_LANES], active: u8) -> BoundX8 {
+        let x = f32x8::from(p.map(|q| q.x));
+        let y = f32x8::from(p.map(|q| q.y));
+        let z = f32x8::from(p.map(|q| q.z));
+        self.distance_bound_lanes(x, y, z, active)
+    }
+
+    /// [`FbmTerrain::distance_bound_x8`] of points already in lanes (what the march keeps):
+    /// the lanes outside `active` may hold anything, even NaN; they count as settled from
+    /// the start, so they never hold the octave loop up, and their entries are 0.
+    #[must_use]
+    pub(crate) fn distance_bound_lanes(&self, x: f32x8, y: f32x8, z: f32x8, active: u8) -> BoundX8 {
         let mut out = BoundX8 {
             bound: [0.0; TERRAIN_LANES],
             full: [false; TERRAIN_LANES],
             height: [0.0; TERRAIN_LANES],
         };
+        if active == 0 {
+            return out;
+        }
         let fbm = self.fbm();
         let n = fbm.octaves as usize;
-        // The lattice coordinates of the last octave stay below the lane floor's limit?
-        let top_scale = self.reach();
-        let mut reach = 0.0_f32;
-        let mut xs = [0.0_f32; TERRAIN_LANES];
-        let mut ys = [0.0_f32; TERRAIN_LANES];
-        let mut zs = [0.0_f32; TERRAIN_LANES];
-        let mut first = None;
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) != 0 {
-                first.get_or_insert(i);
-                let (x, y, z) = (p[i].x, p[i].y, p[i].z);
-                reach = reach.max(x.abs() + z.abs());
-                if !(x.is_finite() && y.is_finite() && z.is_finite()) {
-                    // A NaN or infinite point goes through the scalar code.
-                    reach = f32::INFINITY;
-                }
-                (xs[i], ys[i], zs[i]) = (x, y, z);
-            }
-        }
-        let Some(first) = first else {
-            return out;
-        };
-        if !(reach * top_scale < FLOOR_LIMIT) {
-            for (i, q) in p.iter().enumerate() {
+        // The lattice coordinates of the last octave stay below the lane floor's limit, and
+        // every point is finite? (False for NaN; an infinite y makes `|y| < ∞` false.)
+        let inside = ((x.abs() + z.abs()) * f32x8::splat(self.reach()))
+            .cmp_lt(f32x8::splat(FLOOR_LIMIT))
+            & y.abs().cmp_lt(f32x8::splat(f32::INFINITY));
+        if (inside.move_mask() as u8) & active != active {
+            let (xs, ys, zs) = (x.to_array(), y.to_array(), z.to_array());
+            for i in 0..TERRAIN_LANES {
                 if active & (1 << i) != 0 {
-                    out.bound[i] = self.distance_bound(*q);
+                    out.bound[i] = self.distance_bound(Vec3::new(xs[i], ys[i], zs[i]));
                 }
             }
             return out;
-        }
-        // Inactive lanes repeat an active one (their results are dropped).
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) == 0 {
-                (xs[i], ys[i], zs[i]) = (xs[first], ys[first], zs[first]);
-            }
         }
         let base = self.base();
-        let y = f32x8::from(ys) - f32x8::splat(base);
+        let y = y - f32x8::splat(base);
         let mut best = y - f32x8::splat(self.max_abs());
-        let mut walk = OctaveWalk::new(fbm, xs, zs);
+        let mut walk = OctaveWalk::new(fbm, x, z);
         let mut h = f32x8::ZERO;
-        // Lanes whose bound is settled (all ones).
-        let mut done = f32x8::ZERO;
+        // Lanes whose bound is settled (all ones), the inactive ones from the start.
+        let mut done = !lane_mask(active);
         let (tail, inv_slope) = self.prefix_constants();
         for k in 0..n {
             // A settled lane's `h` is no longer needed (it is not `full`).
@@ -214,9 +218,10 @@ impl FbmTerrain {
             walk.advance();
         }
         let mask = done.move_mask();
+        let lanes = lane_mask(active);
         let height = f32x8::splat(base) + h;
-        out.bound = best.to_array();
-        out.height = height.to_array();
+        out.bound = (lanes & best).to_array();
+        out.height = (lanes & height).to_array();
         for i in 0..TERRAIN_LANES {
             out.full[i] = mask & (1 << i) == 0;
         }
@@ -234,49 +239,38 @@ impl FbmTerrain {
         z: &[f32; TERRAIN_LANES],
         active: u8,
     ) -> [f32; TERRAIN_LANES] {
-        let mut out = [0.0; TERRAIN_LANES];
-        let mut first = None;
-        let mut reach = 0.0_f32;
-        let (mut xs, mut zs) = (*x, *z);
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) != 0 {
-                first.get_or_insert(i);
-                reach = reach.max(x[i].abs() + z[i].abs());
-                if !(x[i].is_finite() && z[i].is_finite()) {
-                    reach = f32::INFINITY;
-                }
-            }
+        let h = self.height_lanes(f32x8::from(*x), f32x8::from(*z), active);
+        (lane_mask(active) & h).to_array()
+    }
+
+    /// [`FbmTerrain::height_x8`] of points already in lanes; the lanes outside `active` may
+    /// hold anything (their heights are anything).
+    #[must_use]
+    pub(crate) fn height_lanes(&self, x: f32x8, z: f32x8, active: u8) -> f32x8 {
+        if active == 0 {
+            return f32x8::ZERO;
         }
-        let Some(first) = first else {
-            return out;
-        };
-        if !(reach * self.reach() < FLOOR_LIMIT) {
+        // Below the lane floor's limit in every octave? (False for NaN and infinities.)
+        let inside = ((x.abs() + z.abs()) * f32x8::splat(self.reach()))
+            .cmp_lt(f32x8::splat(FLOOR_LIMIT));
+        if (inside.move_mask() as u8) & active != active {
+            let (xs, zs) = (x.to_array(), z.to_array());
+            let mut out = [0.0; TERRAIN_LANES];
             for i in 0..TERRAIN_LANES {
                 if active & (1 << i) != 0 {
-                    out[i] = self.height(x[i], z[i]);
+                    out[i] = self.height(xs[i], zs[i]);
                 }
             }
-            return out;
-        }
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) == 0 {
-                (xs[i], zs[i]) = (x[first], z[first]);
-            }
+            return f32x8::from(out);
         }
         let fbm = self.fbm();
-        let mut walk = OctaveWalk::new(fbm, xs, zs);
+        let mut walk = OctaveWalk::new(fbm, x, z);
         let mut h = f32x8::ZERO;
         for _ in 0..fbm.octaves {
             h += walk.term();
             walk.advance();
         }
-        let height = (f32x8::splat(self.base()) + h).to_array();
-        for i in 0..TERRAIN_LANES {
-            if active & (1 << i) != 0 {
-                out[i] = height[i];
-            }
-        }
-        out
+        f32x8::splat(self.base()) + h
     }
 }
 
@@ -292,59 +286,67 @@ pub fn terrain_shadow_x8(
     max_steps: u32,
     active: u8,
 ) -> [(f32, u32); TERRAIN_LANES] {
-    let top = field.max_height();
-    let mut out = [(1.0, 0); TERRAIN_LANES];
-    let mut res = [1.0_f32; TERRAIN_LANES];
-    let mut t = [0.02_f32; TERRAIN_LANES];
-    let mut evals = [0_u32; TERRAIN_LANES];
-    let mut running = active;
-    let mut dark = 0_u8;
-    let mut px = [0.0_f32; TERRAIN_LANES];
-    let mut pz = [0.0_f32; TERRAIN_LANES];
-    let mut py = [0.0_f32; TERRAIN_LANES];
+    // Every lane's state in lanes; a lane's arithmetic is the scalar loop's, in its order.
+    let top = f32x8::splat(field.max_height());
+    let lanes = |f: fn(&Vec3) -> f32| f32x8::from(origins.each_ref().map(f));
+    let (ox, oy, oz) = (lanes(|o| o.x), lanes(|o| o.y), lanes(|o| o.z));
+    let (lx, ly, lz) = (
+        f32x8::splat(to_light.x),
+        f32x8::splat(to_light.y),
+        f32x8::splat(to_light.z),
+    );
+    let (kv, limit) = (f32x8::splat(k), f32x8::splat(1e-3));
+    let (half, base_step, per_t) = (
+        f32x8::splat(0.5),
+        f32x8::splat(0.02),
+        f32x8::splat(0.005),
+    );
+    let mut res = f32x8::ONE;
+    let mut t = f32x8::splat(0.02);
+    let mut evals = i32x8::ZERO;
+    // Running and dark lanes, all ones.
+    let mut running = lane_mask(active);
+    let mut dark = f32x8::ZERO;
     for _ in 0..max_steps {
+        let (px, py, pz) = (ox + lx * t, oy + ly * t, oz + lz * t);
         // Lanes above the highest ground are lit (up to their penumbra).
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) != 0 {
-                let p = origins[i] + to_light * t[i];
-                if p.y > top {
-                    running &= !(1 << i);
-                    continue;
-                }
-                (px[i], py[i], pz[i]) = (p.x, p.y, p.z);
-            }
-        }
-        if running == 0 {
+        running &= !py.cmp_gt(top);
+        let mask = running.move_mask() as u8;
+        if mask == 0 {
             break;
         }
-        let h = field.height_x8(&px, &pz, running);
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            evals[i] += 1;
-            let gap = py[i] - h[i];
-            if gap < 0.0 {
-                dark |= 1 << i;
-                running &= !(1 << i);
-                continue;
-            }
-            res[i] = res[i].min(k * gap / t[i]);
-            if res[i] < 1e-3 {
-                dark |= 1 << i;
-                running &= !(1 << i);
-                continue;
-            }
-            t[i] += (0.5 * gap).max(0.02 + 0.005 * t[i]);
-        }
+        let h = field.height_lanes(px, pz, mask);
+        evals += bytemuck::cast::<f32x8, i32x8>(running) & i32x8::ONE;
+        let gap = py - h;
+        let below = running & gap.cmp_lt(f32x8::ZERO);
+        dark |= below;
+        running &= !below;
+        // `res.min(c)` and `a.max(b)` of the scalar loop take the other value at a NaN.
+        let c = kv * gap / t;
+        let m = c.is_nan().blend(res, res.fast_min(c));
+        res = running.blend(m, res);
+        let faint = running & res.cmp_lt(limit);
+        dark |= faint;
+        running &= !faint;
+        let a = half * gap;
+        let b = base_step + per_t * t;
+        let step = a.is_nan().blend(b, a.fast_max(b));
+        t = running.blend(t + step, t);
     }
+    let (res, evals, dark) = (
+        res.to_array(),
+        evals.to_array(),
+        dark.move_mask() as u8,
+    );
+    let mut out = [(1.0, 0); TERRAIN_LANES];
     // Lanes that left the loop lit: above the top, or out of steps.
     for i in 0..TERRAIN_LANES {
         if active & (1 << i) != 0 {
+            let n = evals[i] as u32;
             out[i] = if dark & (1 << i) != 0 {
-                (0.0, evals[i])
+                (0.0, n)
             } else {
-                (super::smoothstep(0.0, 1.0, res[i]), evals[i])
+                (super::smoothstep(0.0, 1.0, res[i]), n)
             };
         }
     }
@@ -440,21 +442,32 @@ pub fn march_local_relaxed_x8(
     let mut t_prev = [0.0_f32; TERRAIN_LANES];
     let mut safe_prev = [0.0_f32; TERRAIN_LANES];
     let mut taken = [0.0_f32; TERRAIN_LANES];
+    // The rays in lanes: each step's points are `origin + t · dir` lane-wise, as `Ray::at`.
+    let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
+    let (ox, oy, oz) = (
+        lanes(|r| r.origin.x),
+        lanes(|r| r.origin.y),
+        lanes(|r| r.origin.z),
+    );
+    let (dx, dy, dz) = (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z));
     while running != 0 && step <= settings.max_steps {
+        let tv = f32x8::from(t);
+        let (x, y, z) = (ox + tv * dx, oy + tv * dy, oz + tv * dz);
+        let b = field.distance_bound_lanes(x, y, z, running);
+        let (xs, ys, zs) = (x.to_array(), y.to_array(), z.to_array());
         for i in 0..TERRAIN_LANES {
-            if running & (1 << i) != 0 {
-                p[i] = rays[i].at(t[i]);
-            }
+            p[i] = Vec3::new(xs[i], ys[i], zs[i]);
         }
-        let b = field.distance_bound_x8(&p, running);
+        // The local bounds and the tiles under the points, in lanes.
+        let (refined, cells) = match bounds {
+            Some(g) => g.refine_x8((x, y, z), &b.bound, &b.full, &b.height, running),
+            None => (b.bound, [None; TERRAIN_LANES]),
+        };
         for i in 0..TERRAIN_LANES {
             if running & (1 << i) == 0 {
                 continue;
             }
-            let d = match bounds {
-                Some(g) => g.refine(p[i], b.bound[i], b.full[i].then_some(b.height[i])),
-                None => b.bound[i],
-            };
+            let (d, cell) = (refined[i], cells[i]);
             evals[i] += 1;
             let mut stop = |r: MarchResult, running: &mut u8| {
                 out[i] = r;
@@ -516,7 +529,8 @@ pub fn march_local_relaxed_x8(
             // its end the ground may be near).
             let safe = match bounds {
                 Some(g) => sphere.max(
-                    g.clear_ahead(&tile_rays[i], t[i], max_distance[i]) * settings.step_factor,
+                    g.clear_ahead_in(cell, &tile_rays[i], t[i], max_distance[i])
+                        * settings.step_factor,
                 ),
                 None => sphere,
             };
