@@ -12,7 +12,7 @@ use sdf_core::procedural::{fbm3, value_noise3};
 use sdf_core::scenes::CloudsScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::volume::{DensityField, Volume, VolumeShader};
-use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8};
+use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8, Lattice};
 use sdf_core::Ray;
 
 fn same(a: f32, b: f32) -> bool {
@@ -163,8 +163,14 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
         )),
     ];
     let mut packets = 0;
+    // The lattice tables: filled for the volume, left from another wind offset (cells shifted:
+    // part of the march falls back to hashing), and empty. Each gives the same march.
+    let mut stale = Lattice::default();
+    stale.fill(&CloudsScene::volume(40.0));
     for v in volumes() {
         v.validate().unwrap();
+        let mut fresh = Lattice::default();
+        fresh.fill(&v);
         for sun in suns {
             for k in 0..40 {
                 // Eight neighbouring pixels, some rays stopped early by a solid, one lane off.
@@ -195,6 +201,20 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                     );
                 }
                 assert_eq!(cp, cs, "{v:?} packet {k}");
+                for lattice in [&fresh, &stale] {
+                    let mut cl = Counters::default();
+                    let with =
+                        v.integrate_lattice_x8(&rays, &t_max, active, sun, Some(lattice), &mut cl);
+                    for i in 0..LANES {
+                        assert!(
+                            same(with[i].transmittance, got[i].transmittance)
+                                && with[i].steps == got[i].steps
+                                && (0..3).all(|c| same(with[i].radiance[c], got[i].radiance[c])),
+                            "{v:?} sun {sun:?} packet {k} lane {i} with a lattice"
+                        );
+                    }
+                    assert_eq!(cl, cp, "{v:?} packet {k} with a lattice");
+                }
                 packets += 1;
             }
         }
@@ -217,6 +237,10 @@ fn chapter_12_frames_equal_the_pixel_by_pixel_shader() {
     ] {
         let scene = CloudsScene::scene(v);
         let shader = VolumeShader::new(&scene);
+        let mut lattice = Lattice::default();
+        if let Some(v) = &v {
+            lattice.fill(v);
+        }
         let mut plain = Frame::new(W, H);
         let mut pc = Counters::default();
         for y in 0..H {
@@ -229,5 +253,14 @@ fn chapter_12_frames_equal_the_pixel_by_pixel_shader() {
         let fc = render_shader(&mut fast, &shader, false);
         assert_eq!(fast, plain, "{v:?}");
         assert_eq!(fc, pc, "{v:?}");
+        // The chapter's shader, its corners from the lattice table.
+        let mut tabled = Frame::new(W, H);
+        let tc = render_shader(
+            &mut tabled,
+            &VolumeShader::with_lattice(&scene, &lattice),
+            false,
+        );
+        assert_eq!(tabled, plain, "{v:?} with a lattice");
+        assert_eq!(tc, pc, "{v:?} with a lattice");
     }
 }

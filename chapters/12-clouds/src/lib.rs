@@ -13,6 +13,7 @@ use sdf_app::{render_shader, Chapter, CommonArgs, Counters, Frame, FrameContext,
 use sdf_core::scene::Scene;
 use sdf_core::scenes::CloudsScene;
 use sdf_core::volume::{Volume, VolumeShader};
+use sdf_core::volume_x8::Lattice;
 use sdf_core::OrbitCamera;
 
 /// Smallest and largest step the flag accepts and the keys reach.
@@ -54,6 +55,9 @@ pub struct Demo {
     pub volume: Volume,
     /// Clouds on.
     pub clouds_on: bool,
+    /// The clouds' lattice values over the box, kept between frames (the fast path's noise
+    /// corners; filled again when the wind moves the box's cells).
+    pub lattice: Lattice,
 }
 
 impl Demo {
@@ -83,6 +87,7 @@ impl Demo {
             orbit: CloudsScene::orbit(),
             volume,
             clouds_on: !args.no_clouds,
+            lattice: Lattice::default(),
         };
         d.sync(args.common.time);
         d.scene.validate()?;
@@ -118,7 +123,11 @@ impl Chapter for Demo {
             self.scene.camera = c;
         }
         self.sync(ctx.time);
-        render_shader(frame, &VolumeShader::new(&self.scene), ctx.heat_map)
+        if let Some(v) = &self.scene.effects.volume {
+            self.lattice.fill(v);
+        }
+        let shader = VolumeShader::with_lattice(&self.scene, &self.lattice);
+        render_shader(frame, &shader, ctx.heat_map)
     }
 
     fn key(&mut self, key: Key) -> Option<String> {

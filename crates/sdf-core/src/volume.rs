@@ -46,6 +46,7 @@ use crate::render::SceneShader;
 use crate::scene::Scene;
 use crate::sdf::Sdf;
 use crate::shading::{span_rays, PixelShader};
+use crate::volume_x8::Lattice;
 
 /// Octaves of the clouds' fbm the light march samples: self-shadowing needs only the large
 /// shapes, and the light march is most of the cost.
@@ -369,6 +370,9 @@ impl Volume {
 pub struct VolumeShader<'a, S> {
     /// The scene's own shader (lighting, sky, display).
     pub inner: SceneShader<'a, S>,
+    /// The clouds' lattice values, where the caller keeps them (`Lattice::fill`): the fast
+    /// path's noise takes corners from it (the same values; `None` hashes them).
+    pub lattice: Option<&'a Lattice>,
 }
 
 impl<'a, S: Sdf> VolumeShader<'a, S> {
@@ -377,6 +381,16 @@ impl<'a, S: Sdf> VolumeShader<'a, S> {
     pub fn new(scene: &'a Scene<S>) -> VolumeShader<'a, S> {
         VolumeShader {
             inner: SceneShader::new(scene),
+            lattice: None,
+        }
+    }
+
+    /// The volume shader of `scene` with its clouds' corners from `lattice`.
+    #[must_use]
+    pub fn with_lattice(scene: &'a Scene<S>, lattice: &'a Lattice) -> VolumeShader<'a, S> {
+        VolumeShader {
+            lattice: Some(lattice),
+            ..VolumeShader::new(scene)
         }
     }
 
@@ -497,7 +511,7 @@ impl<S: Sdf> PixelShader for VolumeShader<'_, S> {
                 steps[i] = (c.primary_steps - before) as u32;
             }
         }
-        let v = volume.integrate_x8(&rays, &t_max, active, suns[0], c);
+        let v = volume.integrate_lattice_x8(&rays, &t_max, active, suns[0], self.lattice, c);
         for (i, o) in out.iter_mut().enumerate().take(n) {
             let linear = v[i].radiance + v[i].transmittance * solid[i];
             let uv01 = Vec2::new(

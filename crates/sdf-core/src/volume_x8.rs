@@ -25,11 +25,13 @@
 //!
 //! Under [`crate::accel::textbook`] the volume shader does not come here.
 
+mod lattice;
 mod noise;
 
 use glam::Vec3;
 use wide::{CmpGe, CmpGt, CmpLe, CmpLt};
 
+pub use lattice::Lattice;
 pub use noise::{fbm3_x8, value_noise3_x8, CornerCache};
 use noise::{fbm3_x8_with, BOUND_SLACK};
 
@@ -67,11 +69,13 @@ const QUEUE: usize = 64;
 /// eight dense samples lies next to step `j` of the group before).
 const LIGHT_CACHED: usize = 4;
 
-/// Queued dense samples of a packet, and the corner caches of their light marches.
-struct LightQueue {
+/// Queued dense samples of a packet, the corner caches of their light marches, and the
+/// lattice table the march takes corners from.
+struct LightQueue<'a> {
     dense: [Dense; QUEUE],
     n: usize,
     corners: [CornerCache; LIGHT_CACHED],
+    lattice: Option<&'a Lattice>,
 }
 
 impl Volume {
@@ -79,7 +83,7 @@ impl Volume {
     #[inline]
     #[must_use]
     pub fn raw_octaves_x8(&self, p: Vec3x8, max_octaves: u32) -> F8 {
-        self.raw_octaves_x8_with(p, max_octaves, None, |_, _, _| None)
+        self.raw_octaves_x8_with(p, max_octaves, None, None, |_, _, _| None)
     }
 
     /// [`Volume::raw_octaves_x8`] with the noise's corners kept in `cache` between calls
@@ -87,7 +91,7 @@ impl Volume {
     #[inline]
     #[must_use]
     pub fn raw_cached_x8(&self, p: Vec3x8, cache: &mut CornerCache) -> F8 {
-        self.raw_octaves_x8_with(p, u32::MAX, Some(cache), |_, _, _| None)
+        self.raw_octaves_x8_with(p, u32::MAX, Some(cache), None, |_, _, _| None)
     }
 
     /// The clouds' field of eight points with the noise's octaves summed only as far as
@@ -101,6 +105,7 @@ impl Volume {
         p: Vec3x8,
         max_octaves: u32,
         cache: Option<&mut CornerCache>,
+        lattice: Option<&Lattice>,
         mut settle: impl FnMut(F8, F8, f32) -> Option<F8>,
     ) -> F8 {
         match self.field {
@@ -128,7 +133,7 @@ impl Volume {
                     let reach = F8::splat(rest + BOUND_SLACK);
                     settle(partial + base - reach, partial + base + reach, rest)
                 };
-                match fbm3_x8_with(q, octaves.min(max_octaves), cache, bounds) {
+                match fbm3_x8_with(q, octaves.min(max_octaves), cache, lattice, bounds) {
                     Ok(fbm) => fbm + F8::splat(coverage) - height,
                     Err(stand_in) => stand_in,
                 }
@@ -146,6 +151,21 @@ impl Volume {
         t_max: &[f32; LANES],
         active: u32,
         sun: Option<(Vec3, Vec3)>,
+        c: &mut Counters,
+    ) -> [VolumeSample; LANES] {
+        self.integrate_lattice_x8(rays, t_max, active, sun, None, c)
+    }
+
+    /// [`Volume::integrate_x8`] with the noise's corners taken from `lattice` where it holds
+    /// them (the same values: the same result bit for bit, whatever the table covers).
+    #[must_use]
+    pub fn integrate_lattice_x8(
+        &self,
+        rays: &[Ray; LANES],
+        t_max: &[f32; LANES],
+        active: u32,
+        sun: Option<(Vec3, Vec3)>,
+        lattice: Option<&Lattice>,
         c: &mut Counters,
     ) -> [VolumeSample; LANES] {
         let mut out = [VolumeSample {
@@ -174,6 +194,7 @@ impl Volume {
             dense: [Dense::default(); QUEUE],
             n: 0,
             corners: [CornerCache::default(); LIGHT_CACHED],
+            lattice,
         };
         // The lanes' rays, positions and step counts in SIMD lanes; each line below is the
         // plain loop's arithmetic lane-wise (`Ray::at`, `step.min(end − t)`, the jump).
@@ -197,18 +218,24 @@ impl Volume {
             let pm = o + d * (tv + half * dt);
             // A packet whose live lanes are all empty and take the plain step there (`dt`,
             // not a jump: `raw` above −dt·L/2) needs no more octaves; −0 acts the same.
-            let raw = self.raw_octaves_x8_with(pm, u32::MAX, Some(&mut corners), |lo, hi, rest| {
-                if 2.0 * rest >= reach {
-                    return None; // the octaves left could still decide between dense and a jump
-                }
-                let empty = hi.cmp_lt(F8::ZERO);
-                let plain = if self.adaptive {
-                    empty & (half * dt - lo * inv).cmp_le(dt)
-                } else {
-                    empty
-                };
-                (plain | !livem).all().then_some(F8::splat(-0.0))
-            });
+            let raw = self.raw_octaves_x8_with(
+                pm,
+                u32::MAX,
+                Some(&mut corners),
+                lattice,
+                |lo, hi, rest| {
+                    if 2.0 * rest >= reach {
+                        return None; // the octaves left could still decide between dense and a jump
+                    }
+                    let empty = hi.cmp_lt(F8::ZERO);
+                    let plain = if self.adaptive {
+                        empty & (half * dt - lo * inv).cmp_le(dt)
+                    } else {
+                        empty
+                    };
+                    (plain | !livem).all().then_some(F8::splat(-0.0))
+                },
+            );
             steps += livem & F8::ONE;
             let dense = raw.cmp_gt(F8::ZERO) & livem;
             let mut bits = dense.move_mask() as u32;
@@ -284,7 +311,7 @@ impl Volume {
     #[inline]
     fn queue_dense(
         &self,
-        q: &mut LightQueue,
+        q: &mut LightQueue<'_>,
         lane: usize,
         p: Vec3,
         w: f32,
@@ -305,7 +332,7 @@ impl Volume {
     /// its own order), and add it to its lane, in the order the samples were queued.
     fn flush(
         &self,
-        q: &mut LightQueue,
+        q: &mut LightQueue<'_>,
         sun: Option<(Vec3, Vec3)>,
         phase: &[f32; LANES],
         out: &mut [VolumeSample; LANES],
@@ -320,7 +347,7 @@ impl Volume {
             let dense: [Dense; LANES] = std::array::from_fn(|k| q.dense[group + k.min(g - 1)]);
             let mut depth = [0.0_f32; LANES];
             if self.light_march {
-                depth = self.light_depths_x8(&dense, g, l, &mut q.corners, c);
+                depth = self.light_depths_x8(&dense, g, l, &mut q.corners, q.lattice, c);
             }
             for (d, depth) in dense.iter().zip(depth).take(g) {
                 let ts = if self.light_march {
@@ -345,6 +372,7 @@ impl Volume {
         g: usize,
         l: Vec3,
         corners: &mut [CornerCache; LIGHT_CACHED],
+        lattice: Option<&Lattice>,
         c: &mut Counters,
     ) -> [f32; LANES] {
         let exit = F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
@@ -378,13 +406,18 @@ impl Volume {
             };
             // Where every marching lane is surely empty (density 0) or surely at `raw >= 1`
             // (density `density`), the octaves left cannot change the sum: 0 and 1 act the same.
-            let raw =
-                self.raw_octaves_x8_with(p, LIGHT_OCTAVES, corners.get_mut(j), |lo, hi, _| {
+            let raw = self.raw_octaves_x8_with(
+                p,
+                LIGHT_OCTAVES,
+                corners.get_mut(j),
+                lattice,
+                |lo, hi, _| {
                     let (empty, full) = (hi.cmp_le(F8::ZERO), lo.cmp_ge(F8::ONE));
                     (empty | full | !marching)
                         .all()
                         .then(|| full.blend(F8::ONE, F8::ZERO))
-                });
+                },
+            );
             depth = marching.blend(depth + self.density_of_x8(raw) * dl, depth);
             t = marching.blend(t + dl, t);
             c.volume_light_steps += u64::from(bits.count_ones());

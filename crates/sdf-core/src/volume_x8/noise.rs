@@ -10,6 +10,8 @@ use wide::{u32x8, CmpGt, CmpLt};
 use crate::packet::{Vec3x8, F8, LANES};
 use crate::procedural::value_noise3;
 
+use super::lattice::{Lattice, OctaveTable, TABULATED};
+
 /// The per-axis multipliers and mixing constants of `procedural::hash3`.
 const HASH_X: u32 = 0x8da6_b343;
 const HASH_Y: u32 = 0xd816_3841;
@@ -17,7 +19,7 @@ const HASH_Z: u32 = 0xcb1a_b31f;
 const MIX_1: u32 = 0x2c1b_3c6d;
 const MIX_2: u32 = 0x297a_2d39;
 /// Offset between octaves of `procedural::fbm3`.
-const OCTAVE_SHIFT: Vec3 = Vec3::new(17.13, 31.71, 5.37);
+pub(super) const OCTAVE_SHIFT: Vec3 = Vec3::new(17.13, 31.71, 5.37);
 /// Coordinates below this magnitude are floored exactly by truncation (`2²³`: every float
 /// above it is an integer already, and it converts to `i32` exactly).
 const EXACT_FLOOR: f32 = 8_388_608.0;
@@ -69,7 +71,7 @@ fn finish_hash(mut h: u32) -> f32 {
 /// The lattice cell of `x` (`floor`, as an integer and as a float) and the fraction, exact
 /// for `|x| < 2²³`.
 #[inline(always)]
-fn cell(x: F8) -> (u32x8, F8) {
+pub(super) fn cell(x: F8) -> (u32x8, F8) {
     let t = x.fast_trunc_int().round_float();
     let fl = t.cmp_gt(x).blend(t - F8::ONE, t);
     let i: u32x8 = bytemuck::cast(fl.fast_trunc_int());
@@ -95,7 +97,7 @@ fn lerp_x8(a: F8, b: F8, t: F8) -> F8 {
 /// Neighbouring rays are mostly in the same cell: then the eight corners are hashed once,
 /// in scalar code (the same integer operations), and shared by every lane.
 #[inline(always)]
-fn corners_x8(x: u32x8, y: u32x8, z: u32x8) -> [F8; 8] {
+pub(super) fn corners_x8(x: u32x8, y: u32x8, z: u32x8) -> [F8; 8] {
     let (x0, y0, z0) = (
         x.as_array_ref()[0],
         y.as_array_ref()[0],
@@ -182,19 +184,43 @@ pub fn value_noise3_x8(p: Vec3x8) -> F8 {
 }
 
 /// Each lane's cell (`x`, `y`, `z`) and the values at its eight corners.
-type CellCorners = (u32x8, u32x8, u32x8, [F8; 8]);
+#[derive(Clone, Copy, Debug)]
+struct CellCorners {
+    x: u32x8,
+    y: u32x8,
+    z: u32x8,
+    k: [F8; 8],
+}
+
+impl CellCorners {
+    /// The corners of the cells `(x, y, z)`: from `table` where it holds them, hashed
+    /// otherwise (the same values).
+    #[inline(always)]
+    fn new(x: u32x8, y: u32x8, z: u32x8, table: Option<&OctaveTable>) -> CellCorners {
+        let k = match table.and_then(|t| t.corners(x, y, z)) {
+            Some(k) => k,
+            None => corners_x8(x, y, z),
+        };
+        CellCorners { x, y, z, k }
+    }
+}
 
 /// The corner values of the cells eight lanes were last in, per octave: a packet whose lanes
 /// are all still in the same cells reuses them instead of hashing again (the values are
 /// functions of the cells, so the noise is the same bit for bit).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CornerCache {
-    octaves: [Option<CellCorners>; 4],
+    octaves: [Option<CellCorners>; TABULATED],
 }
 
-/// [`value_noise3_x8`] through `slot` of a [`CornerCache`].
+/// [`value_noise3_x8`] through `slot` of a [`CornerCache`], a missing cell's corners from
+/// `table` where it holds them.
 #[inline]
-fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<CellCorners>) -> F8 {
+fn value_noise3_cached_x8(
+    p: Vec3x8,
+    slot: &mut Option<CellCorners>,
+    table: Option<&OctaveTable>,
+) -> F8 {
     if !exact_cells(p) {
         *slot = None;
         return value_noise3_lanes(p);
@@ -203,13 +229,13 @@ fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<CellCorners>) -> F8 {
     let (y, fy) = cell(p.y);
     let (z, fz) = cell(p.z);
     match slot {
-        Some((cx, cy, cz, k)) if (cx.cmp_eq(x) & cy.cmp_eq(y) & cz.cmp_eq(z)).all() => {
-            blend_x8(k, fx, fy, fz)
+        Some(c) if (c.x.cmp_eq(x) & c.y.cmp_eq(y) & c.z.cmp_eq(z)).all() => {
+            blend_x8(&c.k, fx, fy, fz)
         }
         _ => {
-            let k = corners_x8(x, y, z);
-            *slot = Some((x, y, z, k));
-            blend_x8(&k, fx, fy, fz)
+            let c = CellCorners::new(x, y, z, table);
+            *slot = Some(c);
+            blend_x8(&c.k, fx, fy, fz)
         }
     }
 }
@@ -218,7 +244,7 @@ fn value_noise3_cached_x8(p: Vec3x8, slot: &mut Option<CellCorners>) -> F8 {
 #[inline]
 #[must_use]
 pub fn fbm3_x8(p: Vec3x8, octaves: u32) -> F8 {
-    match fbm3_x8_with(p, octaves, None, |_, _| None) {
+    match fbm3_x8_with(p, octaves, None, None, |_, _| None) {
         Ok(v) | Err(v) => v,
     }
 }
@@ -227,16 +253,17 @@ pub fn fbm3_x8(p: Vec3x8, octaves: u32) -> F8 {
 /// the few units in the last place a handful of additions of values below 2 can lose.
 pub(super) const BOUND_SLACK: f32 = 1e-4;
 
-/// `fbm3_x8` with the corners kept in `cache`, and stopped early where `settle` says so:
-/// before each octave past the first, `settle(partial, rest)` gets the sum so far divided by
-/// the full norm and how far (normalised) the octaves still missing can move it (each value
-/// noise lies in `[-1, 1]`); `Err(v)` is its stand-in `v` where it returned one, `Ok` the
-/// fbm itself.
+/// `fbm3_x8` with the corners kept in `cache` (taken from `lattice` where it holds them),
+/// and stopped early where `settle` says so: before each octave past the first,
+/// `settle(partial, rest)` gets the sum so far divided by the full norm and how far
+/// (normalised) the octaves still missing can move it (each value noise lies in `[-1, 1]`);
+/// `Err(v)` is its stand-in `v` where it returned one, `Ok` the fbm itself.
 #[inline(always)]
 pub(super) fn fbm3_x8_with(
     p: Vec3x8,
     octaves: u32,
     mut cache: Option<&mut CornerCache>,
+    lattice: Option<&Lattice>,
     mut settle: impl FnMut(F8, f32) -> Option<F8>,
 ) -> Result<F8, F8> {
     let octaves = octaves.max(1);
@@ -256,7 +283,8 @@ pub(super) fn fbm3_x8_with(
         }
         let n = match cache.as_deref_mut() {
             Some(c) if (o as usize) < c.octaves.len() => {
-                value_noise3_cached_x8(q, &mut c.octaves[o as usize])
+                let table = lattice.map(|l| &l.octaves[o as usize]);
+                value_noise3_cached_x8(q, &mut c.octaves[o as usize], table)
             }
             _ => value_noise3_x8(q),
         };
