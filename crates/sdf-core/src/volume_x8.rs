@@ -6,10 +6,12 @@
 //! same order, so every lane's transmittance, radiance and step counts equal the plain march
 //! of that ray bit for bit (`tests/tests/volume_packets.rs`):
 //!
-//! - [`value_noise3_x8`] is `procedural::value_noise3` lane-wise: the floor by truncation and
-//!   a correction (exact for `|x| < 2²³`; a packet with a larger or non-finite coordinate takes
-//!   the scalar function lane by lane), the hash's wrapping products, the quintic fade and
-//!   the trilinear blend in the same order.
+//! - [`value_noise3_x8`] is `procedural::value_noise3` lane-wise: the floor (by truncation and
+//!   a correction without SSE4.1), exact for `|x| < 2²³` (a packet with a larger or non-finite
+//!   coordinate takes the scalar function lane by lane), the hash's wrapping products, the
+//!   quintic fade and the trilinear blend in the same order. The camera and light marches take
+//!   a cell's corners from a [`Lattice`] table where the chapter keeps one and the lanes lie
+//!   in one or two cells of it (`volume_x8/lattice.rs`).
 //! - [`Volume::integrate_x8`] steps each lane by its own rule (adaptive jumps, the end of its
 //!   segment, its transmittance) and evaluates the eight midpoints' density in one packet.
 //! - The light march of a dense sample does not change the transmittance, only the light
