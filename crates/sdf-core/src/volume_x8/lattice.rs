@@ -91,13 +91,21 @@ impl OctaveTable {
         if (origin, dims) == (self.origin, self.dims) {
             return;
         }
-        let n = dims.iter().map(|&d| d as usize).product::<usize>();
+        let n = dims
+            .iter()
+            .try_fold(1_usize, |n, &d| n.checked_mul(d as usize))
+            .unwrap_or(usize::MAX);
         self.cells.clear();
         if n == 0 || n > MOST_CELLS {
             self.dims = [0; 3];
             return;
         }
-        self.cells.reserve(n);
+        if self.cells.capacity() < n {
+            // The wind moves the range by at most a cell along each axis: room for that
+            // once, so the refills of later frames allocate nothing.
+            let room = dims.iter().map(|&d| d as usize + 1).product::<usize>();
+            self.cells.reserve(room);
+        }
         for z in 0..dims[2] as i32 {
             for y in 0..dims[1] as i32 {
                 for x in 0..dims[0] as i32 {
@@ -168,6 +176,7 @@ impl Lattice {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::accel::{sample_points, Aabb};
     use crate::packet::Vec3x8;
     use crate::scenes::CloudsScene;
     use crate::volume_x8::noise::{cell, corners_x8};
@@ -188,21 +197,14 @@ mod tests {
             unreachable!()
         };
         let (mut one, mut two, mut none) = (0, 0, 0);
-        let mut s = 0x9e37_79b9_u32;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            s as f32 / u32::MAX as f32
-        };
+        let mut in_box = sample_points(Aabb::new(volume.min, volume.max), 0x9e37_79b9);
+        let mut near = sample_points(Aabb::new(Vec3::ZERO, Vec3::ONE), 12_345);
         for k in 0..4000 {
-            // A point in the box (or a little beyond it), and seven near it: one, two or more
-            // cells, at each octave's scale.
-            let base = volume.min + (volume.max - volume.min) * Vec3::new(next(), next(), next());
-            let base = base + Vec3::splat(if k % 10 == 0 { 30.0 } else { 0.0 });
+            // A point in the box (or beyond it), and seven near it: one, two or more cells,
+            // at each octave's scale.
+            let base = in_box() + Vec3::splat(if k % 10 == 0 { 30.0 } else { 0.0 });
             let spread = [0.0, 0.3, 3.0][k % 3];
-            let pts: [Vec3; LANES] =
-                std::array::from_fn(|_| base + Vec3::new(next(), next(), next()) * spread);
+            let pts: [Vec3; LANES] = std::array::from_fn(|_| base + near() * spread);
             let mut q = Vec3x8::from_lanes(&pts) * F8::splat(frequency) + offset;
             for table in &lattice.octaves[..3] {
                 let (x, y, z) = cells(q);
