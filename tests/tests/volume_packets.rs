@@ -12,7 +12,7 @@ use sdf_core::procedural::{fbm3, value_noise3};
 use sdf_core::scenes::CloudsScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::volume::{DensityField, Volume, VolumeShader};
-use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8, Lattice};
+use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8, CornerCache, Lattice};
 use sdf_core::Ray;
 
 fn same(a: f32, b: f32) -> bool {
@@ -94,6 +94,59 @@ proptest! {
         let r = v.raw_octaves_x8(lanes(pts), cut).to_array();
         for i in 0..LANES {
             prop_assert!(same(r[i], v.raw_octaves(pts[i], cut)));
+        }
+    }
+}
+
+#[test]
+fn cached_packets_equal_the_scalar_field_near_and_far_from_the_origin() {
+    // The cached noise tests once whether every octave's cells are floored exactly (below
+    // 2^(24 - octaves) - 32 at the first); around that limit, past 2²³ and for NaN each
+    // octave tests again or the lanes take the scalar function.
+    let base = CloudsScene::volume(0.0);
+    let mut cache = CornerCache::default();
+    for (k, scale) in [
+        1.0f32,
+        1.0e5,
+        2_097_100.0,
+        2_097_200.0,
+        4.2e6,
+        8.4e6,
+        3e9,
+        f32::NAN,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for octaves in [1, 3, 4, 6] {
+            let v = Volume {
+                field: DensityField::Clouds {
+                    frequency: 1.0,
+                    octaves,
+                    coverage: 0.1,
+                    falloff: 0.5,
+                    offset: Vec3::ZERO,
+                },
+                ..base
+            };
+            let pts: [Vec3; LANES] = std::array::from_fn(|i| {
+                let f = i as f32 / 8.0;
+                Vec3::new(
+                    scale * (1.0 - f * 1e-3),
+                    3.0 + f,
+                    -scale + i as f32 * 0.37 + k as f32,
+                )
+            });
+            let r = v.raw_cached_x8(lanes(pts), &mut cache).to_array();
+            for i in 0..LANES {
+                assert!(
+                    same(r[i], v.raw(pts[i])),
+                    "{:?} octaves {octaves}: {} vs {}",
+                    pts[i],
+                    r[i],
+                    v.raw(pts[i])
+                );
+            }
         }
     }
 }

@@ -165,8 +165,14 @@ fn blend_x8(k: &[F8; 8], fx: F8, fy: F8, fz: F8) -> F8 {
 /// Whether every lane of `p` is floored exactly by [`cell`].
 #[inline(always)]
 fn exact_cells(p: Vec3x8) -> bool {
+    within(p, EXACT_FLOOR)
+}
+
+/// Whether every coordinate of every lane of `p` is below `limit` in magnitude (false for NaN).
+#[inline(always)]
+fn within(p: Vec3x8, limit: f32) -> bool {
     let big = p.x.abs().fast_max(p.y.abs()).fast_max(p.z.abs());
-    big.cmp_lt(F8::splat(EXACT_FLOOR)).all()
+    big.cmp_lt(F8::splat(limit)).all()
 }
 
 /// The scalar function lane by lane (far from the origin, or not finite).
@@ -222,14 +228,15 @@ pub struct CornerCache {
 }
 
 /// [`value_noise3_x8`] through `slot` of a [`CornerCache`], a missing cell's corners from
-/// `table` where it holds them.
+/// `table` where it holds them; `exact`: `p` is known to pass [`exact_cells`].
 #[inline]
 fn value_noise3_cached_x8(
     p: Vec3x8,
     slot: &mut Option<CellCorners>,
     table: Option<&OctaveTable>,
+    exact: bool,
 ) -> F8 {
-    if !exact_cells(p) {
+    if !exact && !exact_cells(p) {
         *slot = None;
         return value_noise3_lanes(p);
     }
@@ -283,6 +290,11 @@ pub(super) fn fbm3_x8_with(
     let mut a = 1.0_f32;
     let mut sum = F8::ZERO;
     let mut norm = 0.0_f32;
+    // Each octave's point is `2 q + s` of the one before (`|s| < 32`), so below
+    // `2^(24 − n) − 32` at the first octave, the n-th stays below 2²³: one test for the
+    // cached octaves instead of one each.
+    let cached = octaves.min(TABULATED as u32);
+    let exact = cache.is_some() && within(p, f32::from_bits((127 + 24 - cached) << 23) - 32.0);
     for o in 0..octaves {
         if o > 0 {
             if let Some(v) = settle(sum * inv_total, (total - norm) * inv) {
@@ -292,7 +304,7 @@ pub(super) fn fbm3_x8_with(
         let n = match cache.as_deref_mut() {
             Some(c) if (o as usize) < c.octaves.len() => {
                 let table = lattice.map(|l| &l.octaves[o as usize]);
-                value_noise3_cached_x8(q, &mut c.octaves[o as usize], table)
+                value_noise3_cached_x8(q, &mut c.octaves[o as usize], table, exact)
             }
             _ => value_noise3_x8(q),
         };
