@@ -12,7 +12,7 @@ use sdf_core::procedural::{fbm3, value_noise3};
 use sdf_core::scenes::CloudsScene;
 use sdf_core::shading::PixelShader;
 use sdf_core::volume::{DensityField, Volume, VolumeShader};
-use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8};
+use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8, CornerCache, Lattice};
 use sdf_core::Ray;
 
 fn same(a: f32, b: f32) -> bool {
@@ -98,6 +98,59 @@ proptest! {
     }
 }
 
+#[test]
+fn cached_packets_equal_the_scalar_field_near_and_far_from_the_origin() {
+    // The cached noise tests once whether every octave's cells are floored exactly (below
+    // 2^(24 - octaves) - 32 at the first); around that limit, past 2²³ and for NaN each
+    // octave tests again or the lanes take the scalar function.
+    let base = CloudsScene::volume(0.0);
+    let mut cache = CornerCache::default();
+    for (k, scale) in [
+        1.0f32,
+        1.0e5,
+        2_097_100.0,
+        2_097_200.0,
+        4.2e6,
+        8.4e6,
+        3e9,
+        f32::NAN,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for octaves in [1, 3, 4, 6] {
+            let v = Volume {
+                field: DensityField::Clouds {
+                    frequency: 1.0,
+                    octaves,
+                    coverage: 0.1,
+                    falloff: 0.5,
+                    offset: Vec3::ZERO,
+                },
+                ..base
+            };
+            let pts: [Vec3; LANES] = std::array::from_fn(|i| {
+                let f = i as f32 / 8.0;
+                Vec3::new(
+                    scale * (1.0 - f * 1e-3),
+                    3.0 + f,
+                    -scale + i as f32 * 0.37 + k as f32,
+                )
+            });
+            let r = v.raw_cached_x8(lanes(pts), &mut cache).to_array();
+            for i in 0..LANES {
+                assert!(
+                    same(r[i], v.raw(pts[i])),
+                    "{:?} octaves {octaves}: {} vs {}",
+                    pts[i],
+                    r[i],
+                    v.raw(pts[i])
+                );
+            }
+        }
+    }
+}
+
 /// Every setting chapter 12's flags and keys reach, and a slab.
 fn volumes() -> Vec<Volume> {
     let base = CloudsScene::volume(1.5);
@@ -163,8 +216,14 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
         )),
     ];
     let mut packets = 0;
+    // The lattice tables: filled for the volume, left from another wind offset (cells shifted:
+    // part of the march falls back to hashing), and empty. Each gives the same march.
+    let mut stale = Lattice::default();
+    stale.fill(&CloudsScene::volume(40.0));
     for v in volumes() {
         v.validate().unwrap();
+        let mut fresh = Lattice::default();
+        fresh.fill(&v);
         for sun in suns {
             for k in 0..40 {
                 // Eight neighbouring pixels, some rays stopped early by a solid, one lane off.
@@ -195,6 +254,20 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                     );
                 }
                 assert_eq!(cp, cs, "{v:?} packet {k}");
+                for lattice in [&fresh, &stale] {
+                    let mut cl = Counters::default();
+                    let with =
+                        v.integrate_lattice_x8(&rays, &t_max, active, sun, Some(lattice), &mut cl);
+                    for i in 0..LANES {
+                        assert!(
+                            same(with[i].transmittance, got[i].transmittance)
+                                && with[i].steps == got[i].steps
+                                && (0..3).all(|c| same(with[i].radiance[c], got[i].radiance[c])),
+                            "{v:?} sun {sun:?} packet {k} lane {i} with a lattice"
+                        );
+                    }
+                    assert_eq!(cl, cp, "{v:?} packet {k} with a lattice");
+                }
                 packets += 1;
             }
         }
@@ -217,6 +290,10 @@ fn chapter_12_frames_equal_the_pixel_by_pixel_shader() {
     ] {
         let scene = CloudsScene::scene(v);
         let shader = VolumeShader::new(&scene);
+        let mut lattice = Lattice::default();
+        if let Some(v) = &v {
+            lattice.fill(v);
+        }
         let mut plain = Frame::new(W, H);
         let mut pc = Counters::default();
         for y in 0..H {
@@ -229,5 +306,14 @@ fn chapter_12_frames_equal_the_pixel_by_pixel_shader() {
         let fc = render_shader(&mut fast, &shader, false);
         assert_eq!(fast, plain, "{v:?}");
         assert_eq!(fc, pc, "{v:?}");
+        // The chapter's shader, its corners from the lattice table.
+        let mut tabled = Frame::new(W, H);
+        let tc = render_shader(
+            &mut tabled,
+            &VolumeShader::with_lattice(&scene, &lattice),
+            false,
+        );
+        assert_eq!(tabled, plain, "{v:?} with a lattice");
+        assert_eq!(tc, pc, "{v:?} with a lattice");
     }
 }
