@@ -28,7 +28,7 @@ pub use primitives::{
     sd_torus_x8,
 };
 pub use shadows::{hard_shadows_x8, soft_shadows_x8, ShadowQuery};
-pub use vec::{round_x8, Vec3x8, F8, LANES};
+pub use vec::{floor_small_x8, round_x8, Vec3x8, F8, LANES};
 
 /// Look for a point where a scene's packet form disagrees with its plain one: sample `n`
 /// groups of eight points in the box `region` and return the first point where

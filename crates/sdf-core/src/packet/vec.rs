@@ -209,6 +209,24 @@ fn floor_nonnegative(a: F8) -> F8 {
     a.cmp_ge(F8::splat(8_388_608.0)).blend(a, t)
 }
 
+/// Lane-wise `floor`, exact for `|x| < 2²³` (the lattice cells of the noises): one rounding
+/// instruction where the CPU has it (SSE4.1, AVX), otherwise a truncation stepped one down
+/// where it rounded up. The two agree on every value but zero's sign: the instruction keeps
+/// `floor(−0) = −0` as `f32::floor` does, the truncation gives `+0`.
+#[inline(always)]
+#[must_use]
+pub fn floor_small_x8(x: F8) -> F8 {
+    #[cfg(target_feature = "sse4.1")]
+    let f = x.floor();
+    #[cfg(not(target_feature = "sse4.1"))]
+    let f = {
+        use wide::CmpGt;
+        let t = x.fast_trunc_int().round_float();
+        t - (t.cmp_gt(x) & F8::ONE)
+    };
+    f
+}
+
 /// Lane-wise `f32::round` (halves away from zero), bit for bit: `floor(|x|)`, plus one when
 /// the fraction is at least a half, with the sign of `x`.
 #[inline]
@@ -224,6 +242,32 @@ pub fn round_x8(x: F8) -> F8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_floor_is_f32_floor() {
+        let mut xs = vec![
+            0.0f32,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.999_999_8,
+            -2.999_999_8,
+        ];
+        xs.extend([8_388_607.0f32, -8_388_607.0, 4_194_303.5, -4_194_303.5]);
+        xs.extend((0..4000).map(|i| (i as f32 - 2000.0) * 0.013_7));
+        for chunk in xs.chunks(LANES) {
+            let mut lanes = [0.0f32; LANES];
+            lanes[..chunk.len()].copy_from_slice(chunk);
+            let got = floor_small_x8(F8::from(lanes)).to_array();
+            for (x, f) in lanes.iter().zip(got) {
+                // The value, and zero's sign aside the bits.
+                assert_eq!(f, x.floor(), "{x}");
+                assert!(f == 0.0 || f.to_bits() == x.floor().to_bits(), "{x}");
+            }
+        }
+    }
 
     #[test]
     fn round_matches_f32_round() {

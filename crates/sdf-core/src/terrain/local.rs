@@ -294,7 +294,6 @@ impl LocalBounds {
     }
 }
 
-
 /// A tile of a [`LocalBounds`] grid under a point ([`LocalBounds::locate`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TileCell {
@@ -303,7 +302,6 @@ pub struct TileCell {
     /// The horizontal distance from the point to the edge of the 3 × 3 tiles around it.
     edge: f32,
 }
-
 
 /// `(upper bound of h, upper bound of |∇h|)` over the world box `x × z`.
 fn tile_bounds(terrain: &FbmTerrain, x: (f64, f64), z: (f64, f64)) -> (f32, f32) {

@@ -18,6 +18,7 @@ use glam::Vec3;
 use wide::{f32x8, i32x8, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{MarchResult, MarchSettings, Outcome};
+use crate::packet::floor_small_x8;
 use crate::ray::Ray;
 
 use super::{FbmTerrain, HeightField, LocalBounds, TileRay};
@@ -29,19 +30,11 @@ pub const TERRAIN_LANES: usize = 8;
 /// truncation is exact and `floor` is the truncation, one less where it rounded up.
 const FLOOR_LIMIT: f32 = 4_194_304.0; // 2^22
 
-/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`. With AVX one
-/// rounding instruction (`vroundps`, exact, and `-0` stays `-0` as in
-/// [`noise::floor`](crate::noise::floor)); else a truncation and a compare.
+/// `floor(x)` lane-wise, as a float and as an integer; exact for `|x| < 2²²`
+/// ([`floor_small_x8`]).
 #[inline(always)]
 fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
-    #[cfg(target_feature = "avx")]
-    let f = x.floor();
-    #[cfg(not(target_feature = "avx"))]
-    let f = {
-        let t = x.fast_trunc_int().round_float();
-        // Where truncation rounded up (negative non-integers), step one down.
-        t - (t.cmp_gt(x) & f32x8::ONE)
-    };
+    let f = floor_small_x8(x);
     (f, f.fast_trunc_int())
 }
 
@@ -251,8 +244,8 @@ impl FbmTerrain {
             return f32x8::ZERO;
         }
         // Below the lane floor's limit in every octave? (False for NaN and infinities.)
-        let inside = ((x.abs() + z.abs()) * f32x8::splat(self.reach()))
-            .cmp_lt(f32x8::splat(FLOOR_LIMIT));
+        let inside =
+            ((x.abs() + z.abs()) * f32x8::splat(self.reach())).cmp_lt(f32x8::splat(FLOOR_LIMIT));
         if (inside.move_mask() as u8) & active != active {
             let (xs, zs) = (x.to_array(), z.to_array());
             let mut out = [0.0; TERRAIN_LANES];
@@ -296,11 +289,7 @@ pub fn terrain_shadow_x8(
         f32x8::splat(to_light.z),
     );
     let (kv, limit) = (f32x8::splat(k), f32x8::splat(1e-3));
-    let (half, base_step, per_t) = (
-        f32x8::splat(0.5),
-        f32x8::splat(0.02),
-        f32x8::splat(0.005),
-    );
+    let (half, base_step, per_t) = (f32x8::splat(0.5), f32x8::splat(0.02), f32x8::splat(0.005));
     let mut res = f32x8::ONE;
     let mut t = f32x8::splat(0.02);
     let mut evals = i32x8::ZERO;
@@ -333,11 +322,7 @@ pub fn terrain_shadow_x8(
         let step = a.is_nan().blend(b, a.fast_max(b));
         t = running.blend(t + step, t);
     }
-    let (res, evals, dark) = (
-        res.to_array(),
-        evals.to_array(),
-        dark.move_mask() as u8,
-    );
+    let (res, evals, dark) = (res.to_array(), evals.to_array(), dark.move_mask() as u8);
     let mut out = [(1.0, 0); TERRAIN_LANES];
     // Lanes that left the loop lit: above the top, or out of steps.
     for i in 0..TERRAIN_LANES {

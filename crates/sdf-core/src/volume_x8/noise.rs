@@ -7,7 +7,7 @@
 use glam::Vec3;
 use wide::{u32x8, CmpLt};
 
-use crate::packet::{Vec3x8, F8, LANES};
+use crate::packet::{floor_small_x8, Vec3x8, F8, LANES};
 use crate::procedural::value_noise3;
 
 use super::lattice::{Lattice, OctaveTable, TABULATED};
@@ -69,19 +69,11 @@ fn finish_hash(mut h: u32) -> f32 {
 }
 
 /// The lattice cell of `x` (`floor`, as an integer and as a float) and the fraction, exact
-/// for `|x| < 2²³`: the rounding instruction where the CPU has one (SSE4.1), otherwise by
-/// truncation and a correction (the same values; `floor(−0)` is −0 against +0, but both
-/// give the cell 0 and the fraction +0).
+/// for `|x| < 2²³` ([`floor_small_x8`]: where it gives `floor(−0) = −0`, the cell is still 0
+/// and the fraction +0).
 #[inline(always)]
 pub(super) fn cell(x: F8) -> (u32x8, F8) {
-    #[cfg(target_feature = "sse4.1")]
-    let fl = x.floor();
-    #[cfg(not(target_feature = "sse4.1"))]
-    let fl = {
-        use wide::CmpGt;
-        let t = x.fast_trunc_int().round_float();
-        t.cmp_gt(x).blend(t - F8::ONE, t)
-    };
+    let fl = floor_small_x8(x);
     let i: u32x8 = bytemuck::cast(fl.fast_trunc_int());
     // `x − floor(x)` is never −0 in the scalar form; `−0 − 0` would be, `+ 0` makes it +0.
     (i, (x - fl) + F8::ZERO)

@@ -33,8 +33,14 @@ impl LocalBounds {
             return out;
         }
         // The truncations of the scalar `as usize` (the lanes are non-negative), clamped.
-        let ixf = fx.fast_trunc_int().round_float().fast_min(f32x8::splat(nx - 1.0));
-        let izf = fz.fast_trunc_int().round_float().fast_min(f32x8::splat(nz - 1.0));
+        let ixf = fx
+            .fast_trunc_int()
+            .round_float()
+            .fast_min(f32x8::splat(nx - 1.0));
+        let izf = fz
+            .fast_trunc_int()
+            .round_float()
+            .fast_min(f32x8::splat(nz - 1.0));
         let (rx, rz) = (fx - ixf, fz - izf);
         let one = f32x8::ONE;
         let edge = (one
@@ -146,12 +152,21 @@ mod tests {
                     continue;
                 }
                 let want = g.refine(p[i], bound[i], full[i].then_some(height[i]));
-                assert_eq!(got[i].to_bits(), want.to_bits(), "{}: {} vs {want}", p[i], got[i]);
+                assert_eq!(
+                    got[i].to_bits(),
+                    want.to_bits(),
+                    "{}: {} vs {want}",
+                    p[i],
+                    got[i]
+                );
                 assert_eq!(cells[i], g.locate(p[i].x, p[i].z), "{}", p[i]);
                 raised += usize::from(got[i] > bound[i]);
                 outside += usize::from(cells[i].is_none());
             }
         }
-        assert!(raised > 20_000 && outside > 1_000, "{raised} raised, {outside} outside");
+        assert!(
+            raised > 20_000 && outside > 1_000,
+            "{raised} raised, {outside} outside"
+        );
     }
 }
