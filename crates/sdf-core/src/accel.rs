@@ -271,8 +271,66 @@ pub fn inverse_dir_x8(d: Vec3x8) -> Vec3x8 {
 #[inline]
 #[must_use]
 pub fn parts_interval_x8(parts: &[Aabb], o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
-    let (mut lo, mut hi, mut any) = (F8::splat(f32::INFINITY), F8::splat(-f32::INFINITY), 0);
+    parts_interval_inv_x8(parts, o, inverse_dir_x8(d))
+}
+
+/// [`parts_interval_x8`] where only the lanes of `active` that enter some part before
+/// `limit` matter (the layout march's use), with the box around all of `parts` tested first:
+/// where every such lane is finite (origin, direction and reciprocal) and misses that box or
+/// enters it at or after `limit`, no lane enters a part before `limit` either, and the parts
+/// are not tested (`(inf, -inf, 0)` then).
+#[inline]
+#[must_use]
+pub fn parts_interval_within_x8(
+    parts: &[Aabb],
+    o: Vec3x8,
+    d: Vec3x8,
+    limit: F8,
+    active: u32,
+) -> (F8, F8, u32) {
+    match parts.split_first() {
+        Some((first, rest)) => {
+            let bounds = rest.iter().fold(*first, |b, p| b.union(*p));
+            parts_interval_culled_x8(parts, &bounds, o, d, limit, active)
+        }
+        None => parts_interval_x8(parts, o, d),
+    }
+}
+
+/// [`parts_interval_within_x8`] with `bounds`, a box that holds every part. Bounds and parts
+/// are slab tests of the same reciprocal, and a box holding another gives each axis an
+/// interval holding the other's (correctly rounded subtraction and multiplication are
+/// monotone, and finite lanes have no NaN), so the larger box's `t0` is at most each part's
+/// and it is met wherever a part is: the decision is the parts' own, bit for bit.
+#[inline]
+fn parts_interval_culled_x8(
+    parts: &[Aabb],
+    bounds: &Aabb,
+    o: Vec3x8,
+    d: Vec3x8,
+    limit: F8,
+    active: u32,
+) -> (F8, F8, u32) {
     let inv = inverse_dir_x8(d);
+    let (b0, _, hit) = bounds.ray_interval_inv_x8(o, inv);
+    let enters = hit & b0.cmp_lt(limit).move_mask() as u32;
+    if enters & active == 0 {
+        // A sum of finite values is finite or overflows (then not skipped); an infinite or NaN
+        // term makes it infinite or NaN, and `s - s` is then NaN.
+        let s = o.x + o.y + o.z + d.x + d.y + d.z + inv.x + inv.y + inv.z;
+        let finite = (s - s).cmp_eq(F8::ZERO).move_mask() as u32;
+        if finite & active == active {
+            return (F8::splat(f32::INFINITY), F8::splat(-f32::INFINITY), 0);
+        }
+    }
+    parts_interval_inv_x8(parts, o, inv)
+}
+
+/// [`parts_interval_x8`] from the reciprocal directions ([`inverse_dir_x8`]).
+#[inline]
+#[must_use]
+fn parts_interval_inv_x8(parts: &[Aabb], o: Vec3x8, inv: Vec3x8) -> (F8, F8, u32) {
+    let (mut lo, mut hi, mut any) = (F8::splat(f32::INFINITY), F8::splat(-f32::INFINITY), 0);
     for part in parts {
         let (t0, t1, hit) = part.ray_interval_inv_x8(o, inv);
         if hit == 0 {
@@ -326,25 +384,54 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
     reach: &[f32; LANES],
 ) -> [MarchResult; LANES] {
+    let (o, d) = ray_lanes(rays);
+    march_layout_lanes_until_x8(sdf, layout, o, d, active, settings, F8::from(*reach))
+}
+
+/// [`march_layout_until_x8`] of rays given in SIMD lanes (origins `o`, unit directions `d`,
+/// reaches `reach`), as the packet shadow rays are built: no conversion to eight [`Ray`]s and
+/// back.
+#[must_use]
+pub fn march_layout_lanes_until_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    o: Vec3x8,
+    d: Vec3x8,
+    active: u32,
+    settings: &MarchSettings,
+    reach: F8,
+) -> [MarchResult; LANES] {
     let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let space = sdf.empty_space();
-    march_layout_pieces_x8(
-        sdf,
-        layout,
-        space.as_ref(),
-        rays,
-        active,
-        settings,
-        reach,
-        &mut out,
-    );
+    let lanes = RayLanes { o, d, reach };
+    march_layout_pieces_x8(sdf, layout, space.as_ref(), &lanes, active, settings, &mut out);
     out
+}
+
+/// Eight rays' origins and directions in SIMD lanes.
+#[inline]
+fn ray_lanes(rays: &[Ray; LANES]) -> (Vec3x8, Vec3x8) {
+    let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
+    let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
+    (o, d)
+}
+
+/// What the layout march is given: eight rays in SIMD lanes and how far each may go.
+#[derive(Clone, Copy)]
+struct RayLanes {
+    /// The origins.
+    o: Vec3x8,
+    /// The unit directions.
+    d: Vec3x8,
+    /// The maximum distance per lane.
+    reach: F8,
 }
 
 /// [`march_layout_x8`] with a maximum distance per lane (`reach[i]` replaces
 /// `settings.max_distance` for ray `i`), into `out` (every lane is written): the caller reads
 /// its lanes where the march wrote them, instead of copying a returned array whose narrow
 /// stores a wide copy would stall on.
+#[inline]
 pub fn march_layout_into_x8<S: Sdf + ?Sized>(
     sdf: &S,
     layout: &Layout,
@@ -354,29 +441,33 @@ pub fn march_layout_into_x8<S: Sdf + ?Sized>(
     reach: &[f32; LANES],
     out: &mut [MarchResult; LANES],
 ) {
-    march_layout_pieces_x8(sdf, layout, None, rays, active, settings, reach, out);
+    let (o, d) = ray_lanes(rays);
+    let lanes = RayLanes {
+        o,
+        d,
+        reach: F8::from(*reach),
+    };
+    march_layout_pieces_x8(sdf, layout, None, &lanes, active, settings, out);
 }
 
-/// [`march_layout_into_x8`], skipping `space` when given.
-#[allow(clippy::too_many_arguments)]
+/// [`march_layout_into_x8`] of rays in lanes, skipping `space` when given.
 #[inline]
 fn march_layout_pieces_x8<S: Sdf + ?Sized>(
     sdf: &S,
     layout: &Layout,
     space: Option<&EmptySpace>,
-    rays: &[Ray; LANES],
+    lanes: &RayLanes,
     active: u32,
     settings: &MarchSettings,
-    reach: &[f32; LANES],
     out: &mut [MarchResult; LANES],
 ) {
+    let RayLanes { o, d, reach: reach_x8 } = *lanes;
+    let reach = &reach_x8.to_array();
     let lane_settings = |i: usize| MarchSettings {
         max_distance: reach[i],
         ..*settings
     };
     *out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
-    let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
-    let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
     let inf = F8::splat(f32::INFINITY);
     // Where each ray meets the floor; rays that start below it march the plain way.
     let (t_floor, below) = match layout.floor {
@@ -388,21 +479,25 @@ fn march_layout_pieces_x8<S: Sdf + ?Sized>(
         }
         None => (inf, 0),
     };
-    let limit = t_floor.fast_min(F8::from(*reach));
+    let limit = t_floor.fast_min(reach_x8);
+    let active = active & ((1 << LANES) - 1);
     let (t0, t1, through) = match sdf.layout_parts() {
         [] => layout.bounds.ray_interval_x8(o, d),
-        parts => parts_interval_x8(parts, o, d),
+        parts => parts_interval_within_x8(parts, o, d, limit, active),
     };
     let enters = through & t0.cmp_lt(limit).move_mask() as u32;
-    let active = active & ((1 << LANES) - 1);
     let marched = active & enters & !below;
     let floors = t_floor.to_array();
-    for (i, ray) in rays.iter().enumerate() {
+    for i in 0..LANES {
         if active & (1 << i) == 0 || marched & (1 << i) != 0 {
             continue;
         }
         if below & (1 << i) != 0 {
-            out[i] = march_plain(sdf, ray, &lane_settings(i));
+            let ray = Ray {
+                origin: o.to_lanes()[i],
+                dir: d.to_lanes()[i],
+            };
+            out[i] = march_plain(sdf, &ray, &lane_settings(i));
         } else {
             set_analytic(&mut out[i], floors[i], 0, reach[i]);
         }
@@ -677,6 +772,99 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Whether each active lane enters some part before `limit`, and where (bits), by
+    /// `parts_interval_x8` and by `parts_interval_culled_x8` with `bounds`: the first lane
+    /// where they differ.
+    fn culled_mismatch(
+        parts: &[Aabb],
+        bounds: &Aabb,
+        o: &[Vec3; LANES],
+        d: &[Vec3; LANES],
+        limit: F8,
+        active: u32,
+    ) -> Option<usize> {
+        let (o, d) = (Vec3x8::from_lanes(o), Vec3x8::from_lanes(d));
+        let (a0, a1, ah) = parts_interval_x8(parts, o, d);
+        let (b0, b1, bh) = parts_interval_culled_x8(parts, bounds, o, d, limit, active);
+        let enters = |t0: F8, hit: u32| hit & t0.cmp_lt(limit).move_mask() as u32;
+        let (ea, eb) = (enters(a0, ah), enters(b0, bh));
+        let bits = |v: F8| v.to_array().map(f32::to_bits);
+        (0..LANES).find(|&i| {
+            let entered = ea & (1 << i) != 0;
+            active & (1 << i) != 0
+                && (entered != (eb & (1 << i) != 0)
+                    || entered && (bits(a0)[i] != bits(b0)[i] || bits(a1)[i] != bits(b1)[i]))
+        })
+    }
+
+    #[test]
+    fn parts_culled_by_their_bounds_enter_where_the_parts_do() {
+        let parts = [
+            Aabb::new(Vec3::new(-1.0, 0.0, -1.0), Vec3::new(-0.2, 1.0, 0.0)),
+            Aabb::new(Vec3::new(0.5, 0.0, 1.0), Vec3::new(1.5, 0.6, 2.5)),
+            Aabb::new(Vec3::new(-0.3, 0.0, 3.0), Vec3::new(0.3, 0.3, 3.4)),
+        ];
+        let bounds = parts[1..].iter().fold(parts[0], |b, p| b.union(*p));
+        let mut seed = 5u32;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
+        };
+        let (nan, inf) = (f32::NAN, f32::INFINITY);
+        let odd = [nan, inf, -inf, 0.0, -0.0, 1e-39, -1e-39, 3e38];
+        let (mut skipped, mut odd_lanes) = (0, 0);
+        for k in 0..20_000u32 {
+            let o: [Vec3; LANES] = std::array::from_fn(|_| {
+                Vec3::new(rnd() * 4.0, rnd() * 2.0 + 1.0, rnd() * 5.0 - 1.0)
+            });
+            let d: [Vec3; LANES] = std::array::from_fn(|_| {
+                Vec3::new(rnd(), rnd(), rnd()).normalize_or(Vec3::Y)
+            });
+            let (mut o, mut d) = (o, d);
+            // A non-finite, zero, tiny or huge component in some packets' lanes, and
+            // axis-parallel rays.
+            if k % 3 == 0 {
+                let i = (k / 3) as usize % LANES;
+                let v = odd[(k / 24) as usize % odd.len()];
+                match (k / 7) % 4 {
+                    0 => o[i].x = v,
+                    1 => d[i].y = v,
+                    2 => d[i].z = v,
+                    _ => d[i] = Vec3::new(0.0, v, 0.0),
+                }
+                odd_lanes += 1;
+            }
+            let limit = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                [40.0, 2.0, 0.5, nan, inf][(k as usize + i) % 5]
+            }));
+            let active = [0xff, 0x0f, 0x81, 0x01][k as usize % 4];
+            let culled = parts_interval_within_x8(
+                &parts,
+                Vec3x8::from_lanes(&o),
+                Vec3x8::from_lanes(&d),
+                limit,
+                active,
+            );
+            skipped += usize::from(culled.2 == 0);
+            assert_eq!(
+                culled_mismatch(&parts, &bounds, &o, &d, limit, active),
+                None,
+                "{o:?} {d:?} {limit:?} {active:#x}"
+            );
+        }
+        assert!(skipped > 2000 && odd_lanes > 5000, "{skipped} {odd_lanes}");
+        // Bounds that do not hold every part break it (so the test can fail).
+        let short = Aabb::new(bounds.min, Vec3::new(bounds.max.x, bounds.max.y, 2.0));
+        let broken = (0..2000).any(|_| {
+            let o: [Vec3; LANES] = std::array::from_fn(|_| Vec3::new(rnd(), 2.0, 3.2));
+            let d = [Vec3::new(0.0, -1.0, 0.0); LANES];
+            culled_mismatch(&parts, &short, &o, &d, F8::splat(40.0), 0xff).is_some()
+        });
+        assert!(broken);
     }
 
     #[test]
