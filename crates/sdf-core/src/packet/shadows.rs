@@ -5,14 +5,14 @@ use glam::Vec3;
 use super::march::march_x8_between;
 use super::primitives::sd_plane_x8;
 use super::vec::{Vec3x8, F8, LANES};
-use crate::accel::{march_layout_until_x8, Layout};
+use crate::accel::{march_layout_lanes_until_x8, Layout};
 use crate::march::{MarchSettings, Outcome};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
 use wide::{CmpEq, CmpGt, CmpLt};
 
 use crate::shadows::{
-    shadow_ray, Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED,
+    Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED,
 };
 
 /// A shadow ray to trace: from `origin` toward a light in direction `dir`, `distance` away
@@ -37,32 +37,13 @@ pub fn hard_shadows_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
 ) -> [Option<ShadowRay>; LANES] {
     let mut out = [None; LANES];
-    let mut rays = [None::<Ray>; LANES];
-    let mut reach = [0.0_f32; LANES];
-    let mut live = 0u32;
-    for (i, q) in queries.iter().enumerate() {
-        let Some(q) = q else { continue };
-        match shadow_ray(q.origin, q.dir, q.distance, settings.max_distance) {
-            Ok((ray, r)) => {
-                rays[i] = Some(ray);
-                reach[i] = r;
-                live |= 1 << i;
-            }
-            Err(done) => out[i] = Some(done),
-        }
-    }
-    let Some(any) = rays.iter().flatten().next().copied() else {
+    // `shadow_ray` of every lane at once, lanes without a march repeating the first live one.
+    let Some((live, o, d, reach)) = starts_x8(queries, settings.max_distance, &mut out) else {
         return out;
     };
-    let rays: [Ray; LANES] = std::array::from_fn(|i| rays[i].unwrap_or(any));
     let results = match layout {
-        Some(l) => march_layout_until_x8(sdf, l, &rays, live, settings, &reach),
-        None => {
-            let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
-            let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
-            let end = F8::from(reach);
-            march_x8_between(sdf, o, d, F8::ZERO, end, live, settings).results
-        }
+        Some(l) => march_layout_lanes_until_x8(sdf, l, o, d, live, settings, reach),
+        None => march_x8_between(sdf, o, d, F8::ZERO, reach, live, settings).results,
     };
     for (i, r) in results.iter().enumerate() {
         if live & (1 << i) != 0 {
@@ -96,7 +77,7 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     // `SoftShadowMarch::start` of every lane at once: each live lane's ray and reach; lanes
     // without a march repeat the first live one. The other rules (k, the step bounds, the
     // first `t`) depend on `k` and `rules` alone.
-    let Some((mut live, mut o, mut d, reach)) = starts_x8(queries, &mut out) else {
+    let Some((mut live, mut o, mut d, reach)) = starts_x8(queries, f32::MAX, &mut out) else {
         return out;
     };
     let axis = Ray {
@@ -225,12 +206,14 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     out
 }
 
-/// [`shadow_ray`] of up to eight queries in SIMD lanes, each lane's bit for bit (the same
-/// finiteness tests, glam's length and division): the live lanes, their origins, unit
-/// directions and reaches, lanes without a march repeating the first live one; the answers
-/// of the lanes that need no march go to `out`. `None` when no lane marches.
+/// `crate::shadows::shadow_ray` of up to eight queries in SIMD lanes, with one `fallback`
+/// reach for directional lights, each lane's bit for bit (the same finiteness tests, glam's
+/// length and division): the live lanes, their origins, unit directions and reaches, lanes
+/// without a march repeating the first live one; the answers of the lanes that need no march
+/// go to `out`. `None` when no lane marches.
 fn starts_x8(
     queries: &[Option<ShadowQuery>; LANES],
+    fallback: f32,
     out: &mut [Option<ShadowRay>; LANES],
 ) -> Option<(u32, Vec3x8, Vec3x8, F8)> {
     let first = queries.iter().flatten().next().copied()?;
@@ -252,7 +235,7 @@ fn starts_x8(
         & finite(len);
     // (Not `cmp_ne`: with AVX it is the ordered comparison, false for NaN.)
     let given = distance.cmp_eq(distance) & !distance.cmp_eq(F8::splat(f32::INFINITY));
-    let reach = given.blend(distance, F8::splat(f32::MAX));
+    let reach = given.blend(distance, F8::splat(fallback));
     let marches = valid & reach.cmp_gt(zero);
     let (valid, marches) = (valid.move_mask() as u32, marches.move_mask() as u32);
     for (i, (slot, query)) in out.iter_mut().zip(queries).enumerate() {
@@ -312,7 +295,7 @@ fn follow_live(live: u32, o: &mut Vec3x8, d: &mut Vec3x8, t: &mut F8) {
 mod tests {
     use super::*;
     use crate::accel::hard_shadow_layout;
-    use crate::scenes::BasicObjects;
+    use crate::scenes::{BasicObjects, CameraEffectsScene};
     use crate::shadows::{hard_shadow, soft_shadow_with};
 
     fn queries(seed: u32) -> [Option<ShadowQuery>; LANES] {
@@ -343,11 +326,9 @@ mod tests {
         soft_shadow_with(sdf, q.origin, q.dir, q.distance, 8.0, 64, method, &rules)
     }
 
-    #[test]
-    fn soft_shadows_of_odd_queries_equal_the_scalar_ones() {
-        // Rays that need no march (not finite, no direction, the light at the origin) next
-        // to ones that do, unnormalised directions and NaN or infinite distances among them.
-        let rules = SoftShadowSettings::default();
+    /// Rays that need no march (not finite, no direction, the light at the origin) next to
+    /// ones that do, unnormalised directions and NaN or infinite distances among them.
+    fn odd_queries(seed: usize) -> [Option<ShadowQuery>; LANES] {
         let (nan, inf) = (f32::NAN, f32::INFINITY);
         let origins = [
             Vec3::new(0.3, 0.01, 0.2),
@@ -363,16 +344,64 @@ mod tests {
             Vec3::new(-0.5, 0.8, 0.1),
         ];
         let distances = [5.0, 0.0, -1.0, nan, inf, f32::NEG_INFINITY, 1e-3];
+        std::array::from_fn(|i| {
+            let j = seed * 7 + i * 3;
+            (j % 5 != 4).then_some(ShadowQuery {
+                origin: origins[j % origins.len()],
+                dir: dirs[(j / 2) % dirs.len()],
+                distance: distances[(j / 3) % distances.len()],
+            })
+        })
+    }
+
+    #[test]
+    fn hard_shadows_of_odd_queries_equal_the_scalar_ones() {
+        // Through no layout, a layout's box (basic objects) and layout parts with a split floor
+        // (chapter 11's balls), from the floor up to the balls and from odd queries.
+        fn check<S: Sdf>(sdf: &S, seed: usize) -> (usize, usize) {
+            let settings = MarchSettings {
+                max_distance: 30.0,
+                ..MarchSettings::default()
+            };
+            let layout = sdf.layout().unwrap();
+            let q = if seed % 2 == 0 {
+                odd_queries(seed)
+            } else {
+                queries(seed as u32)
+            };
+            let (plain, fast) = (
+                hard_shadows_x8(sdf, None, &q, &settings),
+                hard_shadows_x8(sdf, Some(&layout), &q, &settings),
+            );
+            let (mut marched, mut blocked) = (0, 0);
+            for i in 0..LANES {
+                let want = q[i].map(|q| hard_shadow(sdf, q.origin, q.dir, q.distance, &settings));
+                assert_eq!(plain[i], want, "{:?}", q[i]);
+                let want = q[i].map(|q| {
+                    hard_shadow_layout(sdf, &layout, q.origin, q.dir, q.distance, &settings)
+                });
+                assert_eq!(fast[i], want, "{:?}", q[i]);
+                marched += usize::from(plain[i].is_some_and(|w| w.steps > 0));
+                blocked += usize::from(fast[i].is_some_and(|w| w.visibility == 0.0));
+            }
+            (marched, blocked)
+        }
+        let (mut marched, mut blocked) = (0, 0);
+        for seed in 0..400usize {
+            for (m, b) in [check(&BasicObjects, seed), check(&CameraEffectsScene, seed)] {
+                marched += m;
+                blocked += b;
+            }
+        }
+        assert!(marched > 1000 && blocked > 100, "{marched} {blocked}");
+    }
+
+    #[test]
+    fn soft_shadows_of_odd_queries_equal_the_scalar_ones() {
+        let rules = SoftShadowSettings::default();
         let mut marched = 0;
         for seed in 0..200usize {
-            let q: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| {
-                let j = seed * 7 + i * 3;
-                (j % 5 != 4).then_some(ShadowQuery {
-                    origin: origins[j % origins.len()],
-                    dir: dirs[(j / 2) % dirs.len()],
-                    distance: distances[(j / 3) % distances.len()],
-                })
-            });
+            let q = odd_queries(seed);
             let soft = soft_shadows_x8(&BasicObjects, &q, 8.0, 64, Penumbra::Improved, &rules);
             for i in 0..LANES {
                 let want = q[i].map(|q| scalar_soft(&BasicObjects, &q, Penumbra::Improved));
