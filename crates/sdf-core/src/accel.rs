@@ -404,7 +404,15 @@ pub fn march_layout_lanes_until_x8<S: Sdf + ?Sized>(
     let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let space = sdf.empty_space();
     let lanes = RayLanes { o, d, reach };
-    march_layout_pieces_x8(sdf, layout, space.as_ref(), &lanes, active, settings, &mut out);
+    march_layout_pieces_x8(
+        sdf,
+        layout,
+        space.as_ref(),
+        &lanes,
+        active,
+        settings,
+        &mut out,
+    );
     out
 }
 
@@ -461,7 +469,11 @@ fn march_layout_pieces_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
     out: &mut [MarchResult; LANES],
 ) {
-    let RayLanes { o, d, reach: reach_x8 } = *lanes;
+    let RayLanes {
+        o,
+        d,
+        reach: reach_x8,
+    } = *lanes;
     let reach = &reach_x8.to_array();
     let lane_settings = |i: usize| MarchSettings {
         max_distance: reach[i],
@@ -821,9 +833,8 @@ mod tests {
             let o: [Vec3; LANES] = std::array::from_fn(|_| {
                 Vec3::new(rnd() * 4.0, rnd() * 2.0 + 1.0, rnd() * 5.0 - 1.0)
             });
-            let d: [Vec3; LANES] = std::array::from_fn(|_| {
-                Vec3::new(rnd(), rnd(), rnd()).normalize_or(Vec3::Y)
-            });
+            let d: [Vec3; LANES] =
+                std::array::from_fn(|_| Vec3::new(rnd(), rnd(), rnd()).normalize_or(Vec3::Y));
             let (mut o, mut d) = (o, d);
             // A non-finite, zero, tiny or huge component in some packets' lanes, and
             // axis-parallel rays.

@@ -27,7 +27,10 @@ pub use primitives::{
     sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_spheres_x8,
     sd_torus_x8,
 };
-pub use shadows::{hard_shadows_x8, soft_shadows_x8, ShadowQuery};
+pub use shadows::{
+    hard_shadows_lanes_x8, hard_shadows_x8, soft_shadows_lanes_x8, soft_shadows_x8, ShadowLanes,
+    ShadowQuery,
+};
 pub use vec::{round_x8, Vec3x8, F8, LANES};
 
 /// Look for a point where a scene's packet form disagrees with its plain one: sample `n`

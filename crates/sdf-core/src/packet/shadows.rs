@@ -12,7 +12,7 @@ use crate::sdf::Sdf;
 use wide::{CmpEq, CmpGt, CmpLt};
 
 use crate::shadows::{
-    Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED,
+    Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED, SHADOW_OFFSET_FACTOR,
 };
 
 /// A shadow ray to trace: from `origin` toward a light in direction `dir`, `distance` away
@@ -27,6 +27,76 @@ pub struct ShadowQuery {
     pub distance: f32,
 }
 
+/// Up to eight [`ShadowQuery`]s in SIMD lanes: the lanes of `asked` are queries, the others
+/// are not asked (their values are not read).
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowLanes {
+    /// The lanes that are queries.
+    pub asked: u32,
+    /// Where the rays start, per lane.
+    pub origin: Vec3x8,
+    /// The directions toward the light, per lane.
+    pub dir: Vec3x8,
+    /// The distances to the light, per lane.
+    pub distance: F8,
+}
+
+impl ShadowLanes {
+    /// The queries in lanes.
+    #[must_use]
+    pub fn of(queries: &[Option<ShadowQuery>; LANES]) -> ShadowLanes {
+        let q = queries.map(|q| {
+            q.unwrap_or(ShadowQuery {
+                origin: Vec3::ZERO,
+                dir: Vec3::Y,
+                distance: 0.0,
+            })
+        });
+        let asked = (0..LANES)
+            .filter(|&i| queries[i].is_some())
+            .fold(0, |m, i| m | 1 << i);
+        ShadowLanes {
+            asked,
+            origin: Vec3x8::from_lanes(&q.map(|q| q.origin)),
+            dir: Vec3x8::from_lanes(&q.map(|q| q.dir)),
+            distance: F8::from(q.map(|q| q.distance)),
+        }
+    }
+
+    /// The shadow rays of the surface points `p` with normals `n` in the lanes of `asked`:
+    /// from [`crate::shadows::shadow_origin`] lane-wise (`p + n · (2ε)`, `p` where that is not finite), along
+    /// `dir`, `distance` away.
+    #[must_use]
+    pub fn from_surfaces(
+        asked: u32,
+        p: Vec3x8,
+        n: Vec3x8,
+        epsilon: f32,
+        dir: Vec3x8,
+        distance: F8,
+    ) -> ShadowLanes {
+        let o = p + n * F8::splat(SHADOW_OFFSET_FACTOR * epsilon.max(0.0));
+        let finite = finite_x8(o.x) & finite_x8(o.y) & finite_x8(o.z);
+        let origin = Vec3x8 {
+            x: finite.blend(o.x, p.x),
+            y: finite.blend(o.y, p.y),
+            z: finite.blend(o.z, p.z),
+        };
+        ShadowLanes {
+            asked,
+            origin,
+            dir,
+            distance,
+        }
+    }
+}
+
+/// `|x| < ∞`: false for infinities and NaN.
+#[inline]
+fn finite_x8(v: F8) -> F8 {
+    v.abs().cmp_lt(F8::splat(f32::INFINITY))
+}
+
 /// [`crate::shadows::hard_shadow`] (or [`crate::accel::hard_shadow_layout`] with a `layout`)
 /// for up to eight queries, one packet march. `None` lanes stay `None`.
 #[must_use]
@@ -34,6 +104,17 @@ pub fn hard_shadows_x8<S: Sdf + ?Sized>(
     sdf: &S,
     layout: Option<&Layout>,
     queries: &[Option<ShadowQuery>; LANES],
+    settings: &MarchSettings,
+) -> [Option<ShadowRay>; LANES] {
+    hard_shadows_lanes_x8(sdf, layout, &ShadowLanes::of(queries), settings)
+}
+
+/// [`hard_shadows_x8`] of queries in lanes: lanes not asked stay `None`.
+#[must_use]
+pub fn hard_shadows_lanes_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: Option<&Layout>,
+    queries: &ShadowLanes,
     settings: &MarchSettings,
 ) -> [Option<ShadowRay>; LANES] {
     let mut out = [None; LANES];
@@ -68,6 +149,20 @@ pub fn hard_shadows_x8<S: Sdf + ?Sized>(
 pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     sdf: &S,
     queries: &[Option<ShadowQuery>; LANES],
+    k: f32,
+    max_steps: u32,
+    method: Penumbra,
+    rules: &SoftShadowSettings,
+) -> [Option<ShadowRay>; LANES] {
+    let queries = ShadowLanes::of(queries);
+    soft_shadows_lanes_x8(sdf, &queries, k, max_steps, method, rules)
+}
+
+/// [`soft_shadows_x8`] of queries in lanes: lanes not asked stay `None`.
+#[must_use]
+pub fn soft_shadows_lanes_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    queries: &ShadowLanes,
     k: f32,
     max_steps: u32,
     method: Penumbra,
@@ -212,18 +307,17 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
 /// without a march repeating the first live one; the answers of the lanes that need no march
 /// go to `out`. `None` when no lane marches.
 fn starts_x8(
-    queries: &[Option<ShadowQuery>; LANES],
+    queries: &ShadowLanes,
     fallback: f32,
     out: &mut [Option<ShadowRay>; LANES],
 ) -> Option<(u32, Vec3x8, Vec3x8, F8)> {
-    let first = queries.iter().flatten().next().copied()?;
-    let q = queries.map(|q| q.unwrap_or(first));
-    let o = Vec3x8::from_lanes(&q.map(|q| q.origin));
-    let dir = Vec3x8::from_lanes(&q.map(|q| q.dir));
-    let distance = F8::from(q.map(|q| q.distance));
+    let asked = queries.asked & ((1 << LANES) - 1);
+    if asked == 0 {
+        return None;
+    }
+    let (o, dir, distance) = (queries.origin, queries.dir, queries.distance);
     let zero = F8::ZERO;
-    // `|x| < ∞` is false for infinities and NaN.
-    let finite = |v: F8| v.abs().cmp_lt(F8::splat(f32::INFINITY));
+    let finite = finite_x8;
     let len = dir.length();
     let valid = finite(o.x)
         & finite(o.y)
@@ -238,8 +332,8 @@ fn starts_x8(
     let reach = given.blend(distance, F8::splat(fallback));
     let marches = valid & reach.cmp_gt(zero);
     let (valid, marches) = (valid.move_mask() as u32, marches.move_mask() as u32);
-    for (i, (slot, query)) in out.iter_mut().zip(queries).enumerate() {
-        if query.is_some() && marches & (1 << i) == 0 {
+    for (i, slot) in out.iter_mut().enumerate() {
+        if asked & (1 << i) != 0 && marches & (1 << i) == 0 {
             *slot = Some(if valid & (1 << i) == 0 {
                 ShadowRay {
                     outcome: Outcome::Invalid,
@@ -250,11 +344,7 @@ fn starts_x8(
             });
         }
     }
-    let live = queries
-        .iter()
-        .enumerate()
-        .filter(|(i, q)| q.is_some() && marches & (1 << i) != 0)
-        .fold(0u32, |m, (i, _)| m | 1 << i);
+    let live = asked & marches;
     if live == 0 {
         return None;
     }
@@ -394,6 +484,32 @@ mod tests {
             }
         }
         assert!(marched > 1000 && blocked > 100, "{marched} {blocked}");
+    }
+
+    #[test]
+    fn shadow_lanes_from_surfaces_start_where_shadow_origin_does() {
+        let (nan, inf) = (f32::NAN, f32::INFINITY);
+        let odd = [0.0, -0.0, 1.0, -2.5, 1e-39, 3e38, -3e38, nan, inf, -inf];
+        let mut fell_back = 0;
+        for k in 0..4000usize {
+            let pick = |j: usize| odd[(k * 7 + j * 3 + j * j) % odd.len()];
+            let p: [Vec3; LANES] =
+                std::array::from_fn(|i| Vec3::new(pick(i), 0.25 * i as f32, pick(i + 5)));
+            let n: [Vec3; LANES] = std::array::from_fn(|i| {
+                Vec3::new(pick(i + 1), pick(i + 2), 0.5).normalize_or(Vec3::Y)
+            });
+            let eps = [1e-3, 0.0, -1.0, nan, inf, 3e38][k % 6];
+            let (p8, n8) = (Vec3x8::from_lanes(&p), Vec3x8::from_lanes(&n));
+            let lanes = ShadowLanes::from_surfaces(0xff, p8, n8, eps, n8, F8::ONE);
+            let got = lanes.origin.to_lanes();
+            for i in 0..LANES {
+                let want = crate::shadows::shadow_origin(p[i], n[i], eps);
+                let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                assert_eq!(bits(got[i]), bits(want), "{} {} {eps}", p[i], n[i]);
+                fell_back += usize::from(want == p[i] && eps > 0.0);
+            }
+        }
+        assert!(fell_back > 100, "{fell_back}");
     }
 
     #[test]

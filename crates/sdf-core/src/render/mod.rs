@@ -14,7 +14,6 @@ use crate::counters::Counters;
 use crate::lighting::{blinn_phong, cook_torrance, fresnel_schlick, lambert};
 use crate::march::{march, MarchResult, MarchSettings, Outcome};
 use crate::normals::{normal, DEFAULT_NORMAL_STEP};
-use crate::packet::ShadowQuery;
 use crate::post::{fog_exponential_amount, height_fog_depth};
 use crate::ray::Ray;
 use crate::scene::{Fog, Material, Scene, ShadingModel, Shadows, MAX_LIGHTS};
@@ -293,17 +292,6 @@ impl<'a, S: Sdf> SceneShader<'a, S> {
                 (std::borrow::Cow::Owned(s.apply(m)), s.normal)
             }
         }
-    }
-
-    /// The shadow ray light `i` needs at `p`, if it casts shadows.
-    #[inline]
-    fn shadow_query(&self, i: usize, p: Vec3, n: Vec3, terms: &LightTerms) -> Option<ShadowQuery> {
-        let m = &self.scene.march;
-        self.plan.shadows[i].casts().then(|| ShadowQuery {
-            origin: shadow_origin(p, n, m.epsilon),
-            dir: terms.dir[i],
-            distance: terms.distance[i].min(m.max_distance),
-        })
     }
 
     /// Fog over the segment `0..t` of `ray`: (fraction of the light that gets through, the

@@ -19,7 +19,8 @@ use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
 use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
 use crate::packet::{
-    hard_shadows_x8, march_x8, normal_x8, soft_shadows_x8, ShadowQuery, Vec3x8, F8, LANES,
+    hard_shadows_lanes_x8, march_x8, normal_x8, soft_shadows_lanes_x8, ShadowLanes, Vec3x8, F8,
+    LANES,
 };
 use crate::post::vignette_axis;
 use crate::ray::Ray;
@@ -509,24 +510,30 @@ impl<S: Sdf> SceneShader<'_, S> {
         let layout = self.layout();
         let steps = scene.effects.shadow_steps;
         let rules = SoftShadowSettings::default();
+        let m = &scene.march;
+        let (p, n) = (Vec3x8::from_lanes(points), Vec3x8::from_lanes(normals));
         for light in 0..self.plan.lights {
-            let mut lane: [Option<ShadowQuery>; LANES] = [None; LANES];
-            for (i, q) in lane.iter_mut().enumerate() {
-                if lit & (1 << i) != 0 && terms[i].lit & (1 << light) != 0 {
-                    *q = self.shadow_query(light, points[i], normals[i], &terms[i]);
-                }
-            }
-            if lane.iter().all(Option::is_none) {
+            // `shadow_query` of the lanes the light reaches, in SIMD lanes.
+            let asked = (0..LANES)
+                .filter(|&i| lit & (1 << i) != 0 && terms[i].lit & (1 << light) != 0)
+                .fold(0u32, |a, i| a | 1 << i);
+            if asked == 0 || !self.plan.shadows[light].casts() {
                 continue;
             }
+            let dir = Vec3x8::from_lanes(&std::array::from_fn(|i| terms[i].dir[light]));
+            let far = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                terms[i].distance[light].min(m.max_distance)
+            }));
+            let lane = ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far);
+            let sdf = &scene.sdf;
             let rays = match self.plan.shadows[light] {
                 Shadows::None => continue,
-                Shadows::Hard => hard_shadows_x8(&scene.sdf, layout.as_ref(), &lane, &scene.march),
+                Shadows::Hard => hard_shadows_lanes_x8(sdf, layout.as_ref(), &lane, m),
                 Shadows::Soft { k } => {
-                    soft_shadows_x8(&scene.sdf, &lane, k, steps, Penumbra::Classic, &rules)
+                    soft_shadows_lanes_x8(sdf, &lane, k, steps, Penumbra::Classic, &rules)
                 }
                 Shadows::Improved { k } => {
-                    soft_shadows_x8(&scene.sdf, &lane, k, steps, Penumbra::Improved, &rules)
+                    soft_shadows_lanes_x8(sdf, &lane, k, steps, Penumbra::Improved, &rules)
                 }
             };
             for (i, r) in rays.iter().enumerate() {
