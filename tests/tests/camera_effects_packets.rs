@@ -81,3 +81,54 @@ fn lens_ray_packets_equal_the_plain_pixel_radiance() {
         );
     }
 }
+
+/// Eight rays given in SIMD lanes (`radiance_of_ray_lanes_x8`, as the lens path hands them
+/// over) are shaded as each ray alone (`radiance`), bit for bit with the same counts: rays
+/// from the eye and from the floor, directions with signed zero, tiny and huge components
+/// (infinite and NaN ones normalise to the fallback).
+#[test]
+fn rays_in_lanes_are_shaded_as_each_ray_alone() {
+    use sdf_core::ray::Ray;
+    use sdf_core::shading::packet_of;
+    let scene = CameraEffectsScene::scene(None, None);
+    let shader = SceneShader::new(&scene);
+    let (nan, inf) = (f32::NAN, f32::INFINITY);
+    let odd = [0.0, -0.0, 1e-39, -1e-30, 3e38, inf, -inf, nan];
+    let eye = CameraEffectsScene::EYE;
+    let mut shaded = 0;
+    for k in 0..600usize {
+        let rays: [Ray; LANES] = std::array::from_fn(|i| {
+            let j = k * LANES + i;
+            let a = j as f32 * 0.37;
+            let mut dir = Vec3::new(a.sin() * 0.6, -0.1 - 0.4 * (a * 1.3).cos().abs(), 1.0);
+            let mut origin = if j % 3 == 0 {
+                Vec3::new(a.cos() * 3.0, 0.002, 1.0 + a.sin() * 4.0)
+            } else {
+                eye
+            };
+            if j % 4 == 0 {
+                let v = odd[(j / 4) % odd.len()];
+                match (j / 32) % 3 {
+                    0 => dir.x = v,
+                    1 => dir.y = v,
+                    _ => dir.z = v,
+                }
+            }
+            Ray {
+                origin,
+                dir: dir.normalize_or(Vec3::Z),
+            }
+        });
+        let lanes = packet_of(&rays);
+        let (mut cp, mut cf) = (Counters::default(), Counters::default());
+        let (fast, _) = shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), LANES, &mut cf);
+        for (i, ray) in rays.iter().enumerate() {
+            let want = shader.radiance(ray, &mut cp);
+            let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+            assert_eq!(bits(fast[i]), bits(want), "{ray:?}");
+            shaded += usize::from(want != Vec3::ZERO);
+        }
+        assert_eq!(cp, cf, "packet {k}");
+    }
+    assert!(shaded > 3000, "{shaded}");
+}

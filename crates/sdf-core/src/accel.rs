@@ -450,11 +450,24 @@ pub fn march_layout_into_x8<S: Sdf + ?Sized>(
     out: &mut [MarchResult; LANES],
 ) {
     let (o, d) = ray_lanes(rays);
-    let lanes = RayLanes {
-        o,
-        d,
-        reach: F8::from(*reach),
-    };
+    march_layout_lanes_into_x8(sdf, layout, o, d, active, settings, F8::from(*reach), out);
+}
+
+/// [`march_layout_into_x8`] of rays given in SIMD lanes (origins `o`, unit directions `d`,
+/// reaches `reach`).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn march_layout_lanes_into_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    o: Vec3x8,
+    d: Vec3x8,
+    active: u32,
+    settings: &MarchSettings,
+    reach: F8,
+    out: &mut [MarchResult; LANES],
+) {
+    let lanes = RayLanes { o, d, reach };
     march_layout_pieces_x8(sdf, layout, None, &lanes, active, settings, out);
 }
 

@@ -279,11 +279,16 @@ pub fn span_radiance<S: crate::Sdf>(
     });
     for i in 0..rays_per_pixel {
         // Ray `i` of the eight pixels, in SIMD lanes from the spiral's point (once for all).
-        let rays: [Ray; LANES] = match &lens {
-            Some((d, span)) => span.rays(camera, d, vogel_spiral(i, rays_per_pixel)),
-            None => std::array::from_fn(|k| camera.ray_for_pixel(x(k), y, width, height)),
+        let (linear, s) = match &lens {
+            Some((d, span)) => {
+                let lanes = span.lanes(camera, d, vogel_spiral(i, rays_per_pixel));
+                shader.radiance_of_ray_lanes_x8(&lens_x8::rays_of(lanes), Some(&lanes), len, c)
+            }
+            None => {
+                let rays = std::array::from_fn(|k| camera.ray_for_pixel(x(k), y, width, height));
+                shader.radiance_of_rays_x8(&rays, len, c)
+            }
         };
-        let (linear, s) = shader.radiance_of_rays_x8(&rays, len, c);
         for k in 0..len {
             if rays_per_pixel == 1 {
                 sum[k] = linear[k]; // the pinhole ray's radiance as it is

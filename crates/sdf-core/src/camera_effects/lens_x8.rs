@@ -42,6 +42,13 @@ impl LensSpan {
     #[inline]
     #[must_use]
     pub fn rays(&self, camera: &Camera, dof: &DepthOfField, spiral: Vec2) -> [Ray; LANES] {
+        rays_of(self.lanes(camera, dof, spiral))
+    }
+
+    /// [`Self::rays`] in SIMD lanes: `(origins, directions)`.
+    #[inline]
+    #[must_use]
+    pub fn lanes(&self, camera: &Camera, dof: &DepthOfField, spiral: Vec2) -> (Vec3x8, Vec3x8) {
         let (sx, sy) = (F8::splat(spiral.x), F8::splat(spiral.y));
         // `rotation.rotate(spiral)`.
         let lx = self.cos * sx - self.sin * sy;
@@ -76,19 +83,25 @@ impl LensSpan {
             x: ox,
             y: oy,
             z: oz,
-        }
-        .to_lanes();
+        };
         let d = Vec3x8 {
             x: dx,
             y: dy,
             z: dz,
-        }
-        .to_lanes();
-        std::array::from_fn(|k| Ray {
-            origin: o[k],
-            dir: d[k],
-        })
+        };
+        (o, d)
     }
+}
+
+/// The eight rays of `(origins, directions)` in lanes.
+#[inline]
+#[must_use]
+pub fn rays_of((o, d): (Vec3x8, Vec3x8)) -> [Ray; LANES] {
+    let (o, d) = (o.to_lanes(), d.to_lanes());
+    std::array::from_fn(|k| Ray {
+        origin: o[k],
+        dir: d[k],
+    })
 }
 
 #[cfg(test)]

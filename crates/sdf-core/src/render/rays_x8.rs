@@ -15,9 +15,10 @@ use super::SceneShader;
 use crate::accel::textbook;
 use crate::counters::Counters;
 use crate::march::{MarchResult, Outcome};
-use crate::packet::LANES;
+use crate::packet::{Vec3x8, LANES};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
+use crate::shading::packet_of;
 
 impl<S: Sdf> SceneShader<'_, S> {
     /// Linear radiance along the first `n` (at most [`LANES`]) of `rays`, as
@@ -29,11 +30,24 @@ impl<S: Sdf> SceneShader<'_, S> {
         n: usize,
         c: &mut Counters,
     ) -> ([Vec3; LANES], [u32; LANES]) {
+        self.radiance_of_ray_lanes_x8(rays, None, n, c)
+    }
+
+    /// [`Self::radiance_of_rays_x8`] with the rays also given in SIMD lanes (`lanes`, the
+    /// origins and directions of `rays` bit for bit, as [`crate::shading::packet_of`] makes
+    /// them), which the packet path then takes instead of converting `rays` again.
+    pub fn radiance_of_ray_lanes_x8(
+        &self,
+        rays: &[Ray; LANES],
+        lanes: Option<&(Vec3x8, Vec3x8)>,
+        n: usize,
+        c: &mut Counters,
+    ) -> ([Vec3; LANES], [u32; LANES]) {
         let n = n.min(LANES);
         let mut linear = [Vec3::ZERO; LANES];
         let mut steps = [0u32; LANES];
         let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
-        if self.radiance_results_into_x8(rays, n, &mut linear, &mut results, c) {
+        if self.radiance_results_into_x8(rays, lanes, n, &mut linear, &mut results, c) {
             for (s, r) in steps.iter_mut().zip(&results).take(n) {
                 *s = r.steps;
             }
@@ -58,16 +72,17 @@ impl<S: Sdf> SceneShader<'_, S> {
     ) -> Option<([Vec3; LANES], [MarchResult; LANES])> {
         let mut linear = [Vec3::ZERO; LANES];
         let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
-        self.radiance_results_into_x8(rays, n, &mut linear, &mut results, c)
+        self.radiance_results_into_x8(rays, None, n, &mut linear, &mut results, c)
             .then_some((linear, results))
     }
 
     /// [`Self::radiance_results_x8`] into `linear` and `results` (the first `n` lanes): whether
     /// the packet path applied (if not, nothing was written). A full span's rays are marched
-    /// as they are, a short one's with its last ray repeated.
+    /// as they are (with their `lanes` when given), a short one's with its last ray repeated.
     fn radiance_results_into_x8(
         &self,
         rays: &[Ray; LANES],
+        lanes: Option<&(Vec3x8, Vec3x8)>,
         n: usize,
         linear: &mut [Vec3; LANES],
         results: &mut [MarchResult; LANES],
@@ -78,11 +93,12 @@ impl<S: Sdf> SceneShader<'_, S> {
             return false;
         }
         if n == LANES {
-            self.radiance_into_x8(rays, n, linear, results, c);
+            let lanes = lanes.copied().unwrap_or_else(|| packet_of(rays));
+            self.radiance_into_x8(rays, lanes, n, linear, results, c);
         } else {
             // Lanes past `n` repeat the last ray (and are masked off).
             let rays: [Ray; LANES] = std::array::from_fn(|i| rays[i.min(n - 1)]);
-            self.radiance_into_x8(&rays, n, linear, results, c);
+            self.radiance_into_x8(&rays, packet_of(&rays), n, linear, results, c);
         }
         true
     }

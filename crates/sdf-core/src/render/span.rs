@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 use wide::CmpGt;
 
 use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
-use crate::accel::{march_layout_into_x8, textbook, FloorPlane};
+use crate::accel::{march_layout_lanes_into_x8, textbook, FloorPlane};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
 use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
@@ -55,7 +55,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         let n = out.len().min(LANES);
         let mut linear = [Vec3::ZERO; LANES];
         let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
-        self.radiance_into_x8(&rays, n, &mut linear, &mut results, c);
+        self.radiance_into_x8(&rays, packet_of(&rays), n, &mut linear, &mut results, c);
         let vignette = self.vignette_factors(x0, y, width, height, out.len());
         for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
             let linear = linear[i];
@@ -88,11 +88,12 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// Linear radiance along eight rays at once, [`SceneShader::radiance`] of each lane bit for
     /// bit with the same counts, for the first `n` lanes (lanes past `n` must repeat lane
     /// `n - 1`, as [`span_rays`] gives them, and are not counted), and each ray's primary
-    /// march. The caller has checked that the packet path applies (`S::SIMD`, no relaxation,
-    /// not [`textbook`]).
+    /// march. `lanes` are the rays in SIMD lanes ([`packet_of`]). The caller has checked that
+    /// the packet path applies (`S::SIMD`, no relaxation, not [`textbook`]).
     pub(crate) fn radiance_into_x8(
         &self,
         rays: &[Ray; LANES],
+        (o, d): (Vec3x8, Vec3x8),
         n: usize,
         linear: &mut [Vec3; LANES],
         results: &mut [MarchResult; LANES],
@@ -103,14 +104,11 @@ impl<S: Sdf> SceneShader<'_, S> {
         let active = (1u32 << n) - 1;
         match self.layout() {
             Some(layout) => {
-                let reach = [scene.march.max_distance; LANES];
-                let m = &scene.march;
-                march_layout_into_x8(&scene.sdf, &layout, rays, active, m, &reach, results);
+                let (m, sdf) = (&scene.march, &scene.sdf);
+                let reach = F8::splat(m.max_distance);
+                march_layout_lanes_into_x8(sdf, &layout, o, d, active, m, reach, results);
             }
-            None => {
-                let (o, d) = packet_of(rays);
-                *results = march_x8(&scene.sdf, o, d, active, &scene.march).results;
-            }
+            None => *results = march_x8(&scene.sdf, o, d, active, &scene.march).results,
         }
         // The normals of the primary hits, eight at once (bit-equal to `normal`), when the
         // shading or a reflection needs them.
@@ -118,10 +116,16 @@ impl<S: Sdf> SceneShader<'_, S> {
         let surfaces = results
             .iter()
             .any(|r| r.outcome == Outcome::Hit || Self::nearly_hit(r));
-        // Where each ray stopped, and the way back to the eye, once for the span.
-        let ends: [Vec3; LANES] = std::array::from_fn(|i| rays[i].at(results[i].t));
-        let views: [Vec3; LANES] = std::array::from_fn(|i| -rays[i].dir);
-        let at = Vec3x8::from_lanes(&ends);
+        // Where each ray stopped (`Ray::at` lane-wise), and the way back to the eye (the sign
+        // bit flipped, as `-dir` does), once for the span.
+        let at = o + d * F8::from(std::array::from_fn::<f32, LANES, _>(|i| results[i].t));
+        let flip = |v: F8| v ^ F8::splat(-0.0);
+        let back = Vec3x8 {
+            x: flip(d.x),
+            y: flip(d.y),
+            z: flip(d.z),
+        };
+        let (ends, views) = (at.to_lanes(), back.to_lanes());
         // Where every surface lane lies on the floor far from the objects, the scene's field
         // around it is the floor plane's, bit for bit (`Sdf::floor_alone_x8`): its normal and
         // material come from the plane without evaluating the objects.
@@ -139,7 +143,6 @@ impl<S: Sdf> SceneShader<'_, S> {
             _ => None,
         };
         let normals = (wants_normal && surfaces).then(|| {
-            let back = Vec3x8::from_lanes(&views);
             let h = DEFAULT_NORMAL_STEP;
             match floor {
                 Some((y, _)) => normal_x8(&FloorPlane(y), at, scene.normals, h, back),
