@@ -362,9 +362,18 @@ pub fn march_layout_x8<S: Sdf + ?Sized>(
     active: u32,
     settings: &MarchSettings,
 ) -> [MarchResult; LANES] {
-    let reach = [settings.max_distance; LANES];
+    let (o, d) = ray_lanes(rays);
+    let reach = F8::splat(settings.max_distance);
     let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
-    march_layout_into_x8(sdf, layout, rays, active, settings, &reach, &mut out);
+    march_layout_lanes_x8(
+        sdf,
+        layout,
+        None,
+        &RayLanes { o, d, reach },
+        active,
+        settings,
+        &mut out,
+    );
     out
 }
 
@@ -385,26 +394,14 @@ pub fn march_layout_until_x8<S: Sdf + ?Sized>(
     reach: &[f32; LANES],
 ) -> [MarchResult; LANES] {
     let (o, d) = ray_lanes(rays);
-    march_layout_lanes_until_x8(sdf, layout, o, d, active, settings, F8::from(*reach))
-}
-
-/// [`march_layout_until_x8`] of rays given in SIMD lanes (origins `o`, unit directions `d`,
-/// reaches `reach`), as the packet shadow rays are built: no conversion to eight [`Ray`]s and
-/// back.
-#[must_use]
-pub fn march_layout_lanes_until_x8<S: Sdf + ?Sized>(
-    sdf: &S,
-    layout: &Layout,
-    o: Vec3x8,
-    d: Vec3x8,
-    active: u32,
-    settings: &MarchSettings,
-    reach: F8,
-) -> [MarchResult; LANES] {
+    let lanes = RayLanes {
+        o,
+        d,
+        reach: F8::from(*reach),
+    };
     let mut out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let space = sdf.empty_space();
-    let lanes = RayLanes { o, d, reach };
-    march_layout_pieces_x8(
+    march_layout_lanes_x8(
         sdf,
         layout,
         space.as_ref(),
@@ -424,56 +421,23 @@ fn ray_lanes(rays: &[Ray; LANES]) -> (Vec3x8, Vec3x8) {
     (o, d)
 }
 
-/// What the layout march is given: eight rays in SIMD lanes and how far each may go.
-#[derive(Clone, Copy)]
-struct RayLanes {
+/// Eight rays in SIMD lanes and how far each may go: what [`march_layout_lanes_x8`] marches.
+#[derive(Clone, Copy, Debug)]
+pub struct RayLanes {
     /// The origins.
-    o: Vec3x8,
+    pub o: Vec3x8,
     /// The unit directions.
-    d: Vec3x8,
-    /// The maximum distance per lane.
-    reach: F8,
+    pub d: Vec3x8,
+    /// The maximum distance per lane (it replaces `settings.max_distance` for that ray).
+    pub reach: F8,
 }
 
-/// [`march_layout_x8`] with a maximum distance per lane (`reach[i]` replaces
-/// `settings.max_distance` for ray `i`), into `out` (every lane is written): the caller reads
-/// its lanes where the march wrote them, instead of copying a returned array whose narrow
-/// stores a wide copy would stall on.
+/// [`march_layout_x8`] of rays given in SIMD lanes, into `out` (every lane is written, so the
+/// caller reads its lanes where the march wrote them instead of copying a returned array),
+/// skipping `space` when given: the scene's [`Sdf::empty_space`] for shadow rays only (see
+/// [`march_layout_until_x8`]), `None` for rays whose hit point is shaded.
 #[inline]
-pub fn march_layout_into_x8<S: Sdf + ?Sized>(
-    sdf: &S,
-    layout: &Layout,
-    rays: &[Ray; LANES],
-    active: u32,
-    settings: &MarchSettings,
-    reach: &[f32; LANES],
-    out: &mut [MarchResult; LANES],
-) {
-    let (o, d) = ray_lanes(rays);
-    march_layout_lanes_into_x8(sdf, layout, o, d, active, settings, F8::from(*reach), out);
-}
-
-/// [`march_layout_into_x8`] of rays given in SIMD lanes (origins `o`, unit directions `d`,
-/// reaches `reach`).
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub fn march_layout_lanes_into_x8<S: Sdf + ?Sized>(
-    sdf: &S,
-    layout: &Layout,
-    o: Vec3x8,
-    d: Vec3x8,
-    active: u32,
-    settings: &MarchSettings,
-    reach: F8,
-    out: &mut [MarchResult; LANES],
-) {
-    let lanes = RayLanes { o, d, reach };
-    march_layout_pieces_x8(sdf, layout, None, &lanes, active, settings, out);
-}
-
-/// [`march_layout_into_x8`] of rays in lanes, skipping `space` when given.
-#[inline]
-fn march_layout_pieces_x8<S: Sdf + ?Sized>(
+pub fn march_layout_lanes_x8<S: Sdf + ?Sized>(
     sdf: &S,
     layout: &Layout,
     space: Option<&EmptySpace>,
@@ -753,16 +717,20 @@ pub fn parts_violation<S: Sdf + ?Sized>(
 mod tests {
     use super::*;
 
-    #[test]
-    fn packet_slab_test_matches_the_scalar_one() {
-        let b = Aabb::new(Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 1.0, 2.0));
-        let mut seed = 11u32;
-        let mut rnd = || {
+    /// A repeatable stream of numbers in `[-1, 1]` (xorshift from `seed`).
+    fn signed_stream(mut seed: u32) -> impl FnMut() -> f32 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 17;
             seed ^= seed << 5;
             seed as f32 / u32::MAX as f32 * 2.0 - 1.0
-        };
+        }
+    }
+
+    #[test]
+    fn packet_slab_test_matches_the_scalar_one() {
+        let b = Aabb::new(Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 1.0, 2.0));
+        let mut rnd = signed_stream(11);
         for k in 0..2000 {
             let o: [Vec3; 8] =
                 std::array::from_fn(|_| Vec3::new(rnd() * 3.0, rnd() * 3.0, rnd() * 3.0));
@@ -832,13 +800,7 @@ mod tests {
             Aabb::new(Vec3::new(-0.3, 0.0, 3.0), Vec3::new(0.3, 0.3, 3.4)),
         ];
         let bounds = parts[1..].iter().fold(parts[0], |b, p| b.union(*p));
-        let mut seed = 5u32;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
-        };
+        let mut rnd = signed_stream(5);
         let (nan, inf) = (f32::NAN, f32::INFINITY);
         let odd = [nan, inf, -inf, 0.0, -0.0, 1e-39, -1e-39, 3e38];
         let (mut skipped, mut odd_lanes) = (0, 0);
@@ -904,13 +866,7 @@ mod tests {
             assert_eq!(b.ray_interval(o, d), want, "{o} {d}");
         }
         // Random rays: a point is inside the box exactly when t is in the interval.
-        let mut seed = 7u32;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            seed as f32 / u32::MAX as f32 * 2.0 - 1.0
-        };
+        let mut rnd = signed_stream(7);
         for _ in 0..2000 {
             let o = Vec3::new(rnd() * 3.0, rnd() * 3.0, rnd() * 3.0);
             let d = Vec3::new(rnd(), rnd(), rnd()).normalize_or(Vec3::X);

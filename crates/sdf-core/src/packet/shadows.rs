@@ -5,8 +5,8 @@ use glam::Vec3;
 use super::march::march_x8_between;
 use super::primitives::sd_plane_x8;
 use super::vec::{Vec3x8, F8, LANES};
-use crate::accel::{march_layout_lanes_until_x8, Layout};
-use crate::march::{MarchSettings, Outcome};
+use crate::accel::{march_layout_lanes_x8, Layout, RayLanes};
+use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
 use wide::{CmpEq, CmpGt, CmpLt};
@@ -123,7 +123,12 @@ pub fn hard_shadows_lanes_x8<S: Sdf + ?Sized>(
         return out;
     };
     let results = match layout {
-        Some(l) => march_layout_lanes_until_x8(sdf, l, o, d, live, settings, reach),
+        Some(l) => {
+            let mut out = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
+            let (lanes, space) = (RayLanes { o, d, reach }, sdf.empty_space());
+            march_layout_lanes_x8(sdf, l, space.as_ref(), &lanes, live, settings, &mut out);
+            out
+        }
         None => march_x8_between(sdf, o, d, F8::ZERO, reach, live, settings).results,
     };
     for (i, r) in results.iter().enumerate() {

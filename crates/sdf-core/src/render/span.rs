@@ -12,7 +12,7 @@ use glam::{Vec2, Vec3};
 use wide::CmpGt;
 
 use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
-use crate::accel::{march_layout_lanes_into_x8, textbook, FloorPlane};
+use crate::accel::{march_layout_lanes_x8, textbook, FloorPlane, RayLanes};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
 use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
@@ -105,8 +105,12 @@ impl<S: Sdf> SceneShader<'_, S> {
         match self.layout() {
             Some(layout) => {
                 let (m, sdf) = (&scene.march, &scene.sdf);
-                let reach = F8::splat(m.max_distance);
-                march_layout_lanes_into_x8(sdf, &layout, o, d, active, m, reach, results);
+                let lanes = RayLanes {
+                    o,
+                    d,
+                    reach: F8::splat(m.max_distance),
+                };
+                march_layout_lanes_x8(sdf, &layout, None, &lanes, active, m, results);
             }
             None => *results = march_x8(&scene.sdf, o, d, active, &scene.march).results,
         }
