@@ -101,7 +101,7 @@ fn rays_in_lanes_are_shaded_as_each_ray_alone() {
             let j = k * LANES + i;
             let a = j as f32 * 0.37;
             let mut dir = Vec3::new(a.sin() * 0.6, -0.1 - 0.4 * (a * 1.3).cos().abs(), 1.0);
-            let mut origin = if j % 3 == 0 {
+            let origin = if j % 3 == 0 {
                 Vec3::new(a.cos() * 3.0, 0.002, 1.0 + a.sin() * 4.0)
             } else {
                 eye

@@ -316,9 +316,9 @@ fn parts_interval_culled_x8(
     let enters = hit & b0.cmp_lt(limit).move_mask() as u32;
     if enters & active == 0 {
         // A sum of finite values is finite or overflows (then not skipped); an infinite or NaN
-        // term makes it infinite or NaN, and `s - s` is then NaN.
+        // term makes it infinite or NaN (`|s| < ∞` is false for both).
         let s = o.x + o.y + o.z + d.x + d.y + d.z + inv.x + inv.y + inv.z;
-        let finite = (s - s).cmp_eq(F8::ZERO).move_mask() as u32;
+        let finite = s.abs().cmp_lt(F8::splat(f32::INFINITY)).move_mask() as u32;
         if finite & active == active {
             return (F8::splat(f32::INFINITY), F8::splat(-f32::INFINITY), 0);
         }
