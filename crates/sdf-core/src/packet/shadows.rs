@@ -5,14 +5,14 @@ use glam::Vec3;
 use super::march::march_x8_between;
 use super::primitives::sd_plane_x8;
 use super::vec::{Vec3x8, F8, LANES};
-use crate::accel::{march_layout_until_x8, Layout};
-use crate::march::{MarchSettings, Outcome};
+use crate::accel::{march_layout_lanes_x8, Layout, RayLanes};
+use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
 use wide::{CmpEq, CmpGt, CmpLt};
 
 use crate::shadows::{
-    shadow_ray, Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED,
+    Penumbra, ShadowRay, SoftShadowMarch, SoftShadowSettings, RES_BLOCKED, SHADOW_OFFSET_FACTOR,
 };
 
 /// A shadow ray to trace: from `origin` toward a light in direction `dir`, `distance` away
@@ -27,6 +27,76 @@ pub struct ShadowQuery {
     pub distance: f32,
 }
 
+/// Up to eight [`ShadowQuery`]s in SIMD lanes: the lanes of `asked` are queries, the others
+/// are not asked (their values are not read).
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowLanes {
+    /// The lanes that are queries.
+    pub asked: u32,
+    /// Where the rays start, per lane.
+    pub origin: Vec3x8,
+    /// The directions toward the light, per lane.
+    pub dir: Vec3x8,
+    /// The distances to the light, per lane.
+    pub distance: F8,
+}
+
+impl ShadowLanes {
+    /// The queries in lanes.
+    #[must_use]
+    pub fn of(queries: &[Option<ShadowQuery>; LANES]) -> ShadowLanes {
+        let q = queries.map(|q| {
+            q.unwrap_or(ShadowQuery {
+                origin: Vec3::ZERO,
+                dir: Vec3::Y,
+                distance: 0.0,
+            })
+        });
+        let asked = (0..LANES)
+            .filter(|&i| queries[i].is_some())
+            .fold(0, |m, i| m | 1 << i);
+        ShadowLanes {
+            asked,
+            origin: Vec3x8::from_lanes(&q.map(|q| q.origin)),
+            dir: Vec3x8::from_lanes(&q.map(|q| q.dir)),
+            distance: F8::from(q.map(|q| q.distance)),
+        }
+    }
+
+    /// The shadow rays of the surface points `p` with normals `n` in the lanes of `asked`:
+    /// from [`crate::shadows::shadow_origin`] lane-wise (`p + n · (2ε)`, `p` where that is not finite), along
+    /// `dir`, `distance` away.
+    #[must_use]
+    pub fn from_surfaces(
+        asked: u32,
+        p: Vec3x8,
+        n: Vec3x8,
+        epsilon: f32,
+        dir: Vec3x8,
+        distance: F8,
+    ) -> ShadowLanes {
+        let o = p + n * F8::splat(SHADOW_OFFSET_FACTOR * epsilon.max(0.0));
+        let finite = finite_x8(o.x) & finite_x8(o.y) & finite_x8(o.z);
+        let origin = Vec3x8 {
+            x: finite.blend(o.x, p.x),
+            y: finite.blend(o.y, p.y),
+            z: finite.blend(o.z, p.z),
+        };
+        ShadowLanes {
+            asked,
+            origin,
+            dir,
+            distance,
+        }
+    }
+}
+
+/// `|x| < ∞`: false for infinities and NaN.
+#[inline]
+fn finite_x8(v: F8) -> F8 {
+    v.abs().cmp_lt(F8::splat(f32::INFINITY))
+}
+
 /// [`crate::shadows::hard_shadow`] (or [`crate::accel::hard_shadow_layout`] with a `layout`)
 /// for up to eight queries, one packet march. `None` lanes stay `None`.
 #[must_use]
@@ -36,33 +106,30 @@ pub fn hard_shadows_x8<S: Sdf + ?Sized>(
     queries: &[Option<ShadowQuery>; LANES],
     settings: &MarchSettings,
 ) -> [Option<ShadowRay>; LANES] {
+    hard_shadows_lanes_x8(sdf, layout, &ShadowLanes::of(queries), settings)
+}
+
+/// [`hard_shadows_x8`] of queries in lanes: lanes not asked stay `None`.
+#[must_use]
+pub fn hard_shadows_lanes_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: Option<&Layout>,
+    queries: &ShadowLanes,
+    settings: &MarchSettings,
+) -> [Option<ShadowRay>; LANES] {
     let mut out = [None; LANES];
-    let mut rays = [None::<Ray>; LANES];
-    let mut reach = [0.0_f32; LANES];
-    let mut live = 0u32;
-    for (i, q) in queries.iter().enumerate() {
-        let Some(q) = q else { continue };
-        match shadow_ray(q.origin, q.dir, q.distance, settings.max_distance) {
-            Ok((ray, r)) => {
-                rays[i] = Some(ray);
-                reach[i] = r;
-                live |= 1 << i;
-            }
-            Err(done) => out[i] = Some(done),
-        }
-    }
-    let Some(any) = rays.iter().flatten().next().copied() else {
+    // `shadow_ray` of every lane at once, lanes without a march repeating the first live one.
+    let Some((live, o, d, reach)) = starts_x8(queries, settings.max_distance, &mut out) else {
         return out;
     };
-    let rays: [Ray; LANES] = std::array::from_fn(|i| rays[i].unwrap_or(any));
     let results = match layout {
-        Some(l) => march_layout_until_x8(sdf, l, &rays, live, settings, &reach),
-        None => {
-            let o = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].origin));
-            let d = Vec3x8::from_lanes(&std::array::from_fn(|i| rays[i].dir));
-            let end = F8::from(reach);
-            march_x8_between(sdf, o, d, F8::ZERO, end, live, settings).results
+        Some(l) => {
+            let mut out = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
+            let (lanes, space) = (RayLanes { o, d, reach }, sdf.empty_space());
+            march_layout_lanes_x8(sdf, l, space.as_ref(), &lanes, live, settings, &mut out);
+            out
         }
+        None => march_x8_between(sdf, o, d, F8::ZERO, reach, live, settings).results,
     };
     for (i, r) in results.iter().enumerate() {
         if live & (1 << i) != 0 {
@@ -92,11 +159,25 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     method: Penumbra,
     rules: &SoftShadowSettings,
 ) -> [Option<ShadowRay>; LANES] {
+    let queries = ShadowLanes::of(queries);
+    soft_shadows_lanes_x8(sdf, &queries, k, max_steps, method, rules)
+}
+
+/// [`soft_shadows_x8`] of queries in lanes: lanes not asked stay `None`.
+#[must_use]
+pub fn soft_shadows_lanes_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    queries: &ShadowLanes,
+    k: f32,
+    max_steps: u32,
+    method: Penumbra,
+    rules: &SoftShadowSettings,
+) -> [Option<ShadowRay>; LANES] {
     let mut out = [None; LANES];
     // `SoftShadowMarch::start` of every lane at once: each live lane's ray and reach; lanes
     // without a march repeat the first live one. The other rules (k, the step bounds, the
     // first `t`) depend on `k` and `rules` alone.
-    let Some((mut live, mut o, mut d, reach)) = starts_x8(queries, &mut out) else {
+    let Some((mut live, mut o, mut d, reach)) = starts_x8(queries, f32::MAX, &mut out) else {
         return out;
     };
     let axis = Ray {
@@ -225,22 +306,23 @@ pub fn soft_shadows_x8<S: Sdf + ?Sized>(
     out
 }
 
-/// [`shadow_ray`] of up to eight queries in SIMD lanes, each lane's bit for bit (the same
-/// finiteness tests, glam's length and division): the live lanes, their origins, unit
-/// directions and reaches, lanes without a march repeating the first live one; the answers
-/// of the lanes that need no march go to `out`. `None` when no lane marches.
+/// `crate::shadows::shadow_ray` of up to eight queries in SIMD lanes, with one `fallback`
+/// reach for directional lights, each lane's bit for bit (the same finiteness tests, glam's
+/// length and division): the live lanes, their origins, unit directions and reaches, lanes
+/// without a march repeating the first live one; the answers of the lanes that need no march
+/// go to `out`. `None` when no lane marches.
 fn starts_x8(
-    queries: &[Option<ShadowQuery>; LANES],
+    queries: &ShadowLanes,
+    fallback: f32,
     out: &mut [Option<ShadowRay>; LANES],
 ) -> Option<(u32, Vec3x8, Vec3x8, F8)> {
-    let first = queries.iter().flatten().next().copied()?;
-    let q = queries.map(|q| q.unwrap_or(first));
-    let o = Vec3x8::from_lanes(&q.map(|q| q.origin));
-    let dir = Vec3x8::from_lanes(&q.map(|q| q.dir));
-    let distance = F8::from(q.map(|q| q.distance));
+    let asked = queries.asked & ((1 << LANES) - 1);
+    if asked == 0 {
+        return None;
+    }
+    let (o, dir, distance) = (queries.origin, queries.dir, queries.distance);
     let zero = F8::ZERO;
-    // `|x| < ∞` is false for infinities and NaN.
-    let finite = |v: F8| v.abs().cmp_lt(F8::splat(f32::INFINITY));
+    let finite = finite_x8;
     let len = dir.length();
     let valid = finite(o.x)
         & finite(o.y)
@@ -252,11 +334,11 @@ fn starts_x8(
         & finite(len);
     // (Not `cmp_ne`: with AVX it is the ordered comparison, false for NaN.)
     let given = distance.cmp_eq(distance) & !distance.cmp_eq(F8::splat(f32::INFINITY));
-    let reach = given.blend(distance, F8::splat(f32::MAX));
+    let reach = given.blend(distance, F8::splat(fallback));
     let marches = valid & reach.cmp_gt(zero);
     let (valid, marches) = (valid.move_mask() as u32, marches.move_mask() as u32);
-    for (i, (slot, query)) in out.iter_mut().zip(queries).enumerate() {
-        if query.is_some() && marches & (1 << i) == 0 {
+    for (i, slot) in out.iter_mut().enumerate() {
+        if asked & (1 << i) != 0 && marches & (1 << i) == 0 {
             *slot = Some(if valid & (1 << i) == 0 {
                 ShadowRay {
                     outcome: Outcome::Invalid,
@@ -267,11 +349,7 @@ fn starts_x8(
             });
         }
     }
-    let live = queries
-        .iter()
-        .enumerate()
-        .filter(|(i, q)| q.is_some() && marches & (1 << i) != 0)
-        .fold(0u32, |m, (i, _)| m | 1 << i);
+    let live = asked & marches;
     if live == 0 {
         return None;
     }
@@ -312,7 +390,7 @@ fn follow_live(live: u32, o: &mut Vec3x8, d: &mut Vec3x8, t: &mut F8) {
 mod tests {
     use super::*;
     use crate::accel::hard_shadow_layout;
-    use crate::scenes::BasicObjects;
+    use crate::scenes::{BasicObjects, CameraEffectsScene};
     use crate::shadows::{hard_shadow, soft_shadow_with};
 
     fn queries(seed: u32) -> [Option<ShadowQuery>; LANES] {
@@ -343,11 +421,9 @@ mod tests {
         soft_shadow_with(sdf, q.origin, q.dir, q.distance, 8.0, 64, method, &rules)
     }
 
-    #[test]
-    fn soft_shadows_of_odd_queries_equal_the_scalar_ones() {
-        // Rays that need no march (not finite, no direction, the light at the origin) next
-        // to ones that do, unnormalised directions and NaN or infinite distances among them.
-        let rules = SoftShadowSettings::default();
+    /// Rays that need no march (not finite, no direction, the light at the origin) next to
+    /// ones that do, unnormalised directions and NaN or infinite distances among them.
+    fn odd_queries(seed: usize) -> [Option<ShadowQuery>; LANES] {
         let (nan, inf) = (f32::NAN, f32::INFINITY);
         let origins = [
             Vec3::new(0.3, 0.01, 0.2),
@@ -363,16 +439,90 @@ mod tests {
             Vec3::new(-0.5, 0.8, 0.1),
         ];
         let distances = [5.0, 0.0, -1.0, nan, inf, f32::NEG_INFINITY, 1e-3];
+        std::array::from_fn(|i| {
+            let j = seed * 7 + i * 3;
+            (j % 5 != 4).then_some(ShadowQuery {
+                origin: origins[j % origins.len()],
+                dir: dirs[(j / 2) % dirs.len()],
+                distance: distances[(j / 3) % distances.len()],
+            })
+        })
+    }
+
+    #[test]
+    fn hard_shadows_of_odd_queries_equal_the_scalar_ones() {
+        // Through no layout, a layout's box (basic objects) and layout parts with a split floor
+        // (chapter 11's balls), from the floor up to the balls and from odd queries.
+        fn check<S: Sdf>(sdf: &S, seed: usize) -> (usize, usize) {
+            let settings = MarchSettings {
+                max_distance: 30.0,
+                ..MarchSettings::default()
+            };
+            let layout = sdf.layout().unwrap();
+            let q = if seed % 2 == 0 {
+                odd_queries(seed)
+            } else {
+                queries(seed as u32)
+            };
+            let (plain, fast) = (
+                hard_shadows_x8(sdf, None, &q, &settings),
+                hard_shadows_x8(sdf, Some(&layout), &q, &settings),
+            );
+            let (mut marched, mut blocked) = (0, 0);
+            for i in 0..LANES {
+                let want = q[i].map(|q| hard_shadow(sdf, q.origin, q.dir, q.distance, &settings));
+                assert_eq!(plain[i], want, "{:?}", q[i]);
+                let want = q[i].map(|q| {
+                    hard_shadow_layout(sdf, &layout, q.origin, q.dir, q.distance, &settings)
+                });
+                assert_eq!(fast[i], want, "{:?}", q[i]);
+                marched += usize::from(plain[i].is_some_and(|w| w.steps > 0));
+                blocked += usize::from(fast[i].is_some_and(|w| w.visibility == 0.0));
+            }
+            (marched, blocked)
+        }
+        let (mut marched, mut blocked) = (0, 0);
+        for seed in 0..400usize {
+            for (m, b) in [check(&BasicObjects, seed), check(&CameraEffectsScene, seed)] {
+                marched += m;
+                blocked += b;
+            }
+        }
+        assert!(marched > 1000 && blocked > 100, "{marched} {blocked}");
+    }
+
+    #[test]
+    fn shadow_lanes_from_surfaces_start_where_shadow_origin_does() {
+        let (nan, inf) = (f32::NAN, f32::INFINITY);
+        let odd = [0.0, -0.0, 1.0, -2.5, 1e-39, 3e38, -3e38, nan, inf, -inf];
+        let mut fell_back = 0;
+        for k in 0..4000usize {
+            let pick = |j: usize| odd[(k * 7 + j * 3 + j * j) % odd.len()];
+            let p: [Vec3; LANES] =
+                std::array::from_fn(|i| Vec3::new(pick(i), 0.25 * i as f32, pick(i + 5)));
+            let n: [Vec3; LANES] = std::array::from_fn(|i| {
+                Vec3::new(pick(i + 1), pick(i + 2), 0.5).normalize_or(Vec3::Y)
+            });
+            let eps = [1e-3, 0.0, -1.0, nan, inf, 3e38][k % 6];
+            let (p8, n8) = (Vec3x8::from_lanes(&p), Vec3x8::from_lanes(&n));
+            let lanes = ShadowLanes::from_surfaces(0xff, p8, n8, eps, n8, F8::ONE);
+            let got = lanes.origin.to_lanes();
+            for i in 0..LANES {
+                let want = crate::shadows::shadow_origin(p[i], n[i], eps);
+                let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+                assert_eq!(bits(got[i]), bits(want), "{} {} {eps}", p[i], n[i]);
+                fell_back += usize::from(want == p[i] && eps > 0.0);
+            }
+        }
+        assert!(fell_back > 100, "{fell_back}");
+    }
+
+    #[test]
+    fn soft_shadows_of_odd_queries_equal_the_scalar_ones() {
+        let rules = SoftShadowSettings::default();
         let mut marched = 0;
         for seed in 0..200usize {
-            let q: [Option<ShadowQuery>; LANES] = std::array::from_fn(|i| {
-                let j = seed * 7 + i * 3;
-                (j % 5 != 4).then_some(ShadowQuery {
-                    origin: origins[j % origins.len()],
-                    dir: dirs[(j / 2) % dirs.len()],
-                    distance: distances[(j / 3) % distances.len()],
-                })
-            });
+            let q = odd_queries(seed);
             let soft = soft_shadows_x8(&BasicObjects, &q, 8.0, 64, Penumbra::Improved, &rules);
             for i in 0..LANES {
                 let want = q[i].map(|q| scalar_soft(&BasicObjects, &q, Penumbra::Improved));
