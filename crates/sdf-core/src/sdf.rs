@@ -61,10 +61,12 @@ pub trait Sdf: Sync {
         None
     }
 
-    /// Boxes inside the layout's box that hold every surface but the floor between them, or
-    /// none (the default: the layout's box itself). A ray is marched from where it enters the
-    /// first of them to where it leaves the last, and not at all when it meets none, so rays
-    /// that pass between the objects cost no evaluation.
+    /// Boxes that hold every surface but the floor between them, or none (the default: the
+    /// layout's box itself). A ray is marched from where it enters the first of them to where
+    /// it leaves the last, and not at all when it meets none, so rays that pass between the
+    /// objects cost no evaluation. They may reach past the layout's box (chapter 6's smooth
+    /// parts hold the largest blend whatever the current one): a surface lies in both, and
+    /// marching a longer stretch of a ray only costs steps.
     #[inline]
     fn layout_parts(&self) -> &[Aabb] {
         &[]
