@@ -357,9 +357,9 @@ pub fn march_bounded_x8(
 /// the bound; where the sphere at the new point and the one before it do not overlap (`d +
 /// d_prev < step`, always so when the new point is below the ground), the segment between is
 /// not known to be empty: the lane goes back to the safe step from the point before, takes
-/// one more safe step (`ω = 1`) and relaxes again. A hit is only taken at a point whose segment is known empty, and a
-/// miss only when the safe step passes `max_distance`. `ω = 1` is [`march_bounded_x8`] bit for
-/// bit; `ω > 1` ends on the same surface by the same test, at other steps (not bit-equal:
+/// one more safe step (`ω = 1`) and relaxes again. A hit is only taken at a point whose
+/// segment is known empty, and a miss only when the safe step passes `max_distance`. `ω = 1`
+/// is [`march_bounded_x8`] bit for bit; `ω > 1` ends on the same surface by the same test, at other steps (not bit-equal:
 /// `tests/tests/terrain_packets.rs` states the tolerance).
 #[must_use]
 pub fn march_bounded_relaxed_x8(
