@@ -24,7 +24,12 @@ use crate::ray::Ray;
 use crate::sdf::Sdf;
 use crate::shadows::{shadow_ray, ShadowRay};
 
+mod aabb;
+mod checks;
 mod empty;
+pub use aabb::Aabb;
+pub(crate) use checks::first_violation;
+pub use checks::{floor_alone_violation, layout_violation, parts_violation, sample_points};
 pub use empty::{empty_space_violation, march_x8_skipping, Ball, EmptySpace};
 
 static TEXTBOOK: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -41,111 +46,6 @@ pub fn set_textbook(on: bool) {
 #[must_use]
 pub fn textbook() -> bool {
     TEXTBOOK.load(std::sync::atomic::Ordering::Relaxed)
-}
-
-/// An axis-aligned box.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Aabb {
-    /// Smallest corner.
-    pub min: Vec3,
-    /// Largest corner.
-    pub max: Vec3,
-}
-
-impl Aabb {
-    /// The box from `min` to `max`.
-    #[must_use]
-    pub const fn new(min: Vec3, max: Vec3) -> Aabb {
-        Aabb { min, max }
-    }
-
-    /// The box `centre ± (half + margin)`.
-    #[must_use]
-    pub const fn around(centre: Vec3, half: Vec3, margin: f32) -> Aabb {
-        let (c, h, m) = (centre, half, margin);
-        Aabb::new(
-            Vec3::new(c.x - h.x - m, c.y - h.y - m, c.z - h.z - m),
-            Vec3::new(c.x + h.x + m, c.y + h.y + m, c.z + h.z + m),
-        )
-    }
-
-    /// The box grown by `margin` on every side.
-    #[must_use]
-    pub fn grown(self, margin: f32) -> Aabb {
-        Aabb::new(
-            self.min - Vec3::splat(margin),
-            self.max + Vec3::splat(margin),
-        )
-    }
-
-    /// The smallest box holding both.
-    #[must_use]
-    pub fn union(self, o: Aabb) -> Aabb {
-        Aabb::new(self.min.min(o.min), self.max.max(o.max))
-    }
-
-    /// Whether `p` is inside (or on) the box.
-    #[must_use]
-    pub fn contains(&self, p: Vec3) -> bool {
-        p.cmpge(self.min).all() && p.cmple(self.max).all()
-    }
-
-    /// The part `t0 ..= t1` (with `t0 >= 0`) of the ray `ro + t·rd` inside the box, or `None`
-    /// when the ray misses it. The slab test; a direction component of 0 is handled (the ray
-    /// is then inside that slab for all `t` or for none).
-    #[must_use]
-    pub fn ray_interval(&self, ro: Vec3, rd: Vec3) -> Option<(f32, f32)> {
-        let mut t0 = 0.0_f32;
-        let mut t1 = f32::INFINITY;
-        for a in 0..3 {
-            let (o, d, lo, hi) = (ro[a], rd[a], self.min[a], self.max[a]);
-            if d == 0.0 {
-                if o < lo || o > hi {
-                    return None;
-                }
-                continue;
-            }
-            let (mut near, mut far) = ((lo - o) / d, (hi - o) / d);
-            if near > far {
-                std::mem::swap(&mut near, &mut far);
-            }
-            t0 = t0.max(near);
-            t1 = t1.min(far);
-            if !(t0 <= t1) {
-                return None;
-            }
-        }
-        Some((t0, t1))
-    }
-}
-
-impl Aabb {
-    /// [`Aabb::ray_interval`] for eight rays: `(t0, t1, hit mask)`. A direction component of
-    /// exactly 0 is replaced by `1e-30`, which gives the same answer except for a ray that
-    /// lies exactly in a face's plane.
-    #[inline]
-    #[must_use]
-    pub fn ray_interval_x8(&self, o: Vec3x8, d: Vec3x8) -> (F8, F8, u32) {
-        self.ray_interval_inv_x8(o, inverse_dir_x8(d))
-    }
-
-    /// [`Aabb::ray_interval_x8`] from the reciprocal directions ([`inverse_dir_x8`]), which
-    /// several boxes can share: multiplications instead of divisions (within an ulp or two).
-    #[inline]
-    #[must_use]
-    pub fn ray_interval_inv_x8(&self, o: Vec3x8, inv: Vec3x8) -> (F8, F8, u32) {
-        let axis = |o: F8, inv: F8, lo: f32, hi: f32| {
-            let a = (F8::splat(lo) - o) * inv;
-            let b = (F8::splat(hi) - o) * inv;
-            (a.fast_min(b), a.fast_max(b))
-        };
-        let (nx, fx) = axis(o.x, inv.x, self.min.x, self.max.x);
-        let (ny, fy) = axis(o.y, inv.y, self.min.y, self.max.y);
-        let (nz, fz) = axis(o.z, inv.z, self.min.z, self.max.z);
-        let t0 = nx.fast_max(ny).fast_max(nz).fast_max(F8::ZERO);
-        let t1 = fx.fast_min(fy).fast_min(fz);
-        (t0, t1, t0.cmp_le(t1).move_mask() as u32)
-    }
 }
 
 /// How a scene can be marched less: an optional floor plane `y = floor` (solid below) and a
@@ -589,128 +489,6 @@ pub fn hard_shadow_layout<S: Sdf + ?Sized>(
         steps: r.steps,
         outcome: r.outcome,
     }
-}
-
-/// A repeatable stream of points spread over `region` (xorshift from `seed`), for the
-/// sampling tests: the same seed gives the same points.
-pub fn sample_points(region: Aabb, seed: u32) -> impl FnMut() -> Vec3 {
-    let mut seed = seed;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        seed as f32 / u32::MAX as f32
-    };
-    move || region.min + (region.max - region.min) * Vec3::new(rnd(), rnd(), rnd())
-}
-
-/// The first of `n` points drawn from `point` where the scene's distance times `lipschitz`
-/// is below `allowed(p)` (by more than 1e-5): `(p, distance · lipschitz, allowed)`. Points
-/// where `allowed` is `None` are not checked. The loop of the sampling tests below.
-pub(crate) fn first_violation<S: Sdf + ?Sized>(
-    sdf: &S,
-    n: u32,
-    lipschitz: f32,
-    mut point: impl FnMut() -> Vec3,
-    mut allowed: impl FnMut(Vec3) -> Option<f32>,
-) -> Option<(Vec3, f32, f32)> {
-    for _ in 0..n {
-        let p = point();
-        let Some(allowed) = allowed(p) else { continue };
-        let d = sdf.distance(p) * lipschitz;
-        if d < allowed - 1e-5 {
-            return Some((p, d, allowed));
-        }
-    }
-    None
-}
-
-/// Look for a point that breaks `layout` as a bound of `sdf`: sample `n` points of the box
-/// `region` (outside the layout's box and above its floor) and return the first where the
-/// scene's distance times `lipschitz` (the factor a scene divides its field by, 1 for an
-/// exact field) is smaller than both the floor's and the box's distance, i.e. where some
-/// surface could lie outside the box. `None` when every sample is consistent. For tests.
-#[must_use]
-pub fn layout_violation<S: Sdf + ?Sized>(
-    sdf: &S,
-    layout: &Layout,
-    region: Aabb,
-    n: u32,
-    lipschitz: f32,
-) -> Option<(Vec3, f32, f32)> {
-    let b = layout.bounds;
-    let point = sample_points(region, 0x9e37_79b9);
-    first_violation(sdf, n, lipschitz, point, |p| {
-        if b.contains(p) {
-            return None;
-        }
-        let to_box = (b.min - p).max(p - b.max).max(Vec3::ZERO).length();
-        let to_floor = layout.floor.map_or(f32::INFINITY, |h| p.y - h);
-        (to_floor >= 0.0).then(|| to_box.min(to_floor))
-    })
-}
-
-/// Look for a point that breaks [`Sdf::floor_alone_x8`]: sample `n` packets of points of
-/// `region` and, for every lane the scene claims at `radius`, points within `radius` of it
-/// where the scene's distance is not the floor's `p.y - floor` bit for bit or its material
-/// not the claimed one. Returns the first such point (or `None`) and how many lanes were
-/// claimed, so a test can also check that the claim is used. For tests.
-#[must_use]
-pub fn floor_alone_violation<S: Sdf + ?Sized>(
-    sdf: &S,
-    floor: f32,
-    region: Aabb,
-    n: u32,
-    radius: f32,
-) -> (Option<Vec3>, u32) {
-    let mut point = sample_points(region, 0x2545_f491);
-    let mut claimed = 0;
-    for _ in 0..n {
-        let p: [Vec3; LANES] = std::array::from_fn(|_| point());
-        let (alone, id) = sdf.floor_alone_x8(Vec3x8::from_lanes(&p), radius);
-        for (i, &p) in p.iter().enumerate() {
-            if alone & (1 << i) == 0 {
-                continue;
-            }
-            claimed += 1;
-            for k in 0..8 {
-                let a = k as f32 * 0.8;
-                let o = Vec3::new(a.cos(), (a * 1.7).sin(), a.sin()).normalize() * radius * 0.99;
-                let s = sdf.sample(p + o);
-                if s.distance.to_bits() != sd_plane(p + o, floor).to_bits() || s.material != id {
-                    return (Some(p + o), claimed);
-                }
-            }
-        }
-    }
-    (None, claimed)
-}
-
-/// [`layout_violation`] for [`Sdf::layout_parts`]: sample `n` points of `region` above the
-/// floor and outside every box of `parts`, and return the first where the scene's distance
-/// (times `lipschitz`) is smaller than both the floor's and the nearest box's distance, i.e.
-/// where some surface could lie outside the boxes. For tests.
-#[must_use]
-pub fn parts_violation<S: Sdf + ?Sized>(
-    sdf: &S,
-    floor: Option<f32>,
-    parts: &[Aabb],
-    region: Aabb,
-    n: u32,
-    lipschitz: f32,
-) -> Option<(Vec3, f32, f32)> {
-    let point = sample_points(region, 0x2545_f491);
-    first_violation(sdf, n, lipschitz, point, |p| {
-        if parts.iter().any(|b| b.contains(p)) {
-            return None;
-        }
-        let to_parts = parts
-            .iter()
-            .map(|b| (b.min - p).max(p - b.max).max(Vec3::ZERO).length())
-            .fold(f32::INFINITY, f32::min);
-        let to_floor = floor.map_or(f32::INFINITY, |h| p.y - h);
-        (to_floor >= 0.0).then(|| to_parts.min(to_floor))
-    })
 }
 
 #[cfg(test)]
