@@ -21,7 +21,7 @@ pub use domain::{
     dom_bend_x8, dom_twist_x8, op_fold_tetra_x8, op_mirror_x8, op_plane_fold_x8, op_polar_x8,
     op_repeat_limited_x8, op_repeat_x8, repeat_cell_x8, sd_capsule_x8, SampleX8,
 };
-pub use march::{march_x8, march_x8_between, MarchX8};
+pub use march::{march2_x8_between, march_x8, march_x8_between, MarchX8, Segments};
 pub use normals::{gradient_x8, normal_x8};
 pub use primitives::{
     sd_box_x8, sd_capped_cylinder_x8, sd_plane_x8, sd_round_box_x8, sd_sphere_x8, sd_spheres_x8,
