@@ -16,6 +16,10 @@
 
 use glam::Vec3;
 
+mod pair;
+
+pub(crate) use pair::SpanHits;
+
 use super::{LightTerms, RenderPlan, SceneShader, Vis};
 use crate::accel::{march_layout_x8, textbook};
 use crate::counters::Counters;
@@ -61,7 +65,6 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// `radiance_from` of the span's pixels (lanes `active` of `rays`), their primary
     /// marches `first` done, with the normals and materials at those hits (`None` when no
     /// lane hit anything). Call only where [`Self::reflections_have_packet_form`].
-    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
     pub(super) fn radiance_x8(
         &self,
         rays: &[Ray; LANES],
@@ -71,117 +74,162 @@ impl<S: Sdf> SceneShader<'_, S> {
         first_materials: Option<[u16; LANES]>,
         c: &mut Counters,
     ) -> [Vec3; LANES] {
+        let mut paths = Paths::new(rays, active, first);
+        for depth in 0..=self.plan.bounces {
+            if paths.live == 0 {
+                break;
+            }
+            if depth > 0 {
+                paths.r = self.trace_x8(&paths.ray, paths.live);
+            }
+            self.bounce(depth, &mut paths, first_normals, first_materials, c);
+        }
+        paths.colour
+    }
+
+    /// One bounce of `paths`, their marches `paths.r` done: what each lane found, the
+    /// surfaces' light and the next rays (`radiance_from`'s loop body, lane by lane). The
+    /// first bounce's normals and materials may be given.
+    #[allow(clippy::needless_range_loop)]
+    fn bounce(
+        &self,
+        depth: u32,
+        paths: &mut Paths,
+        first_normals: Option<[Vec3; LANES]>,
+        first_materials: Option<[u16; LANES]>,
+        c: &mut Counters,
+    ) {
         let scene = self.scene;
         let e = &scene.effects;
-        let mut colour = [Vec3::ZERO; LANES];
-        let mut throughput = [Vec3::ONE; LANES];
-        let mut ray = *rays;
-        let mut live = active & ((1 << LANES) - 1);
-        let mut r = *first;
-        for depth in 0..=self.plan.bounces {
-            if live == 0 {
-                break;
+        let Paths {
+            colour,
+            throughput,
+            ray,
+            live,
+            r,
+        } = paths;
+        // What each lane's march found: a surface to shade, or the end of its path.
+        let mut surface = 0u32;
+        for i in 0..LANES {
+            if *live & (1 << i) == 0 {
+                continue;
             }
-            if depth > 0 {
-                r = self.trace_x8(&ray, live);
+            let ri = &r[i];
+            if depth == 0 {
+                c.primary(ri);
+            } else {
+                c.reflection_rays += 1;
+                c.sdf_evals += u64::from(ri.evals);
+                c.reflection_evals += u64::from(ri.evals);
             }
-            // What each lane's march found: a surface to shade, or the end of its path.
-            let mut surface = 0u32;
-            for i in 0..LANES {
-                if live & (1 << i) == 0 {
-                    continue;
-                }
-                let ri = &r[i];
-                if depth == 0 {
-                    c.primary(ri);
-                } else {
-                    c.reflection_rays += 1;
-                    c.sdf_evals += u64::from(ri.evals);
-                    c.reflection_evals += u64::from(ri.evals);
-                }
-                match ri.outcome {
-                    Outcome::Hit => surface |= 1 << i,
-                    Outcome::StepLimit if Self::nearly_hit(ri) => {
-                        if depth == 0 {
-                            c.near_hits += 1;
-                        }
-                        surface |= 1 << i;
+            match ri.outcome {
+                Outcome::Hit => surface |= 1 << i,
+                Outcome::StepLimit if Self::nearly_hit(ri) => {
+                    if depth == 0 {
+                        c.near_hits += 1;
                     }
-                    Outcome::Miss | Outcome::StepLimit => {
-                        colour[i] += throughput[i] * e.sky.colour(ray[i].dir);
-                    }
-                    Outcome::Inside => {}
-                    Outcome::Invalid => colour[i] += throughput[i] * Vec3::new(1.0, 0.0, 1.0),
+                    surface |= 1 << i;
                 }
-            }
-            live = surface;
-            if live == 0 {
-                break;
-            }
-            // The surface points, their materials and normals, eight at once.
-            let points: [Vec3; LANES] = std::array::from_fn(|i| ray[i].at(r[i].t));
-            let views: [Vec3; LANES] = std::array::from_fn(|i| -ray[i].dir);
-            let at = Vec3x8::from_lanes(&points);
-            let ids = match (depth, first_materials) {
-                (0, Some(m)) => m,
-                _ => scene.sdf.material_x8(at),
-            };
-            let normals = match (depth, first_normals) {
-                (0, Some(n)) => n,
-                _ => {
-                    let back = Vec3x8::from_lanes(&views);
-                    normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+                Outcome::Miss | Outcome::StepLimit => {
+                    colour[i] += throughput[i] * e.sky.colour(ray[i].dir);
                 }
-            };
-            let surface_evals = 1 + u64::from(scene.normals.evals());
-            let hits = u64::from(live.count_ones());
-            c.sdf_evals += surface_evals * hits;
-            if depth > 0 {
-                c.reflection_evals += surface_evals * hits;
-            }
-            // The direct light: terms in lanes, every shadow ray of a light in one packet.
-            let mut terms = [LightTerms::default(); LANES];
-            self.light_terms_x8(&points, &normals, &views, &ids, &mut terms);
-            let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
-            if self.plan.shadow_lights() > 0 {
-                self.packet_shadows(&points, &normals, &terms, live, &mut answers, c);
-            }
-            for i in 0..LANES {
-                if live & (1 << i) == 0 {
-                    continue;
-                }
-                let (p, n, id) = (points[i], normals[i], ids[i]);
-                let vis = &mut Vis::Replay(&answers[i], &terms[i]);
-                let local = self.direct_with(p, n, views[i], id, vis, c);
-                let (through, fog_colour) = self.fog_segment(&ray[i], r[i].t);
-                colour[i] += throughput[i] * (1.0 - through) * fog_colour;
-                throughput[i] *= through;
-                let reflects = depth < self.plan.bounces
-                    && RenderPlan::bit(self.plan.reflective, self.material_index(id));
-                let m = scene.material(id);
-                let weight = if reflects {
-                    if e.reflections.fresnel {
-                        fresnel_schlick(n.dot(-ray[i].dir).max(0.0), Vec3::splat(m.reflectivity))
-                    } else {
-                        Vec3::splat(m.reflectivity)
-                    }
-                } else {
-                    Vec3::ZERO
-                };
-                if (throughput[i] * weight).max_element() < e.reflections.min_weight {
-                    colour[i] += throughput[i] * local;
-                    live &= !(1 << i);
-                    continue;
-                }
-                colour[i] += throughput[i] * (Vec3::ONE - weight) * local;
-                throughput[i] *= weight;
-                let dir = ray[i].dir - 2.0 * ray[i].dir.dot(n) * n;
-                ray[i] = Ray {
-                    origin: shadow_origin(p, n, scene.march.epsilon),
-                    dir: dir.normalize_or(n),
-                };
+                Outcome::Inside => {}
+                Outcome::Invalid => colour[i] += throughput[i] * Vec3::new(1.0, 0.0, 1.0),
             }
         }
-        colour
+        *live = surface;
+        if *live == 0 {
+            return;
+        }
+        // The surface points, their materials and normals, eight at once.
+        let points: [Vec3; LANES] = std::array::from_fn(|i| ray[i].at(r[i].t));
+        let views: [Vec3; LANES] = std::array::from_fn(|i| -ray[i].dir);
+        let at = Vec3x8::from_lanes(&points);
+        let ids = match (depth, first_materials) {
+            (0, Some(m)) => m,
+            _ => scene.sdf.material_x8(at),
+        };
+        let normals = match (depth, first_normals) {
+            (0, Some(n)) => n,
+            _ => {
+                let back = Vec3x8::from_lanes(&views);
+                normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
+            }
+        };
+        let surface_evals = 1 + u64::from(scene.normals.evals());
+        let hits = u64::from(live.count_ones());
+        c.sdf_evals += surface_evals * hits;
+        if depth > 0 {
+            c.reflection_evals += surface_evals * hits;
+        }
+        // The direct light: terms in lanes, every shadow ray of a light in one packet.
+        let mut terms = [LightTerms::default(); LANES];
+        self.light_terms_x8(&points, &normals, &views, &ids, &mut terms);
+        let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
+        if self.plan.shadow_lights() > 0 {
+            self.packet_shadows(&points, &normals, &terms, *live, &mut answers, c);
+        }
+        for i in 0..LANES {
+            if *live & (1 << i) == 0 {
+                continue;
+            }
+            let (p, n, id) = (points[i], normals[i], ids[i]);
+            let vis = &mut Vis::Replay(&answers[i], &terms[i]);
+            let local = self.direct_with(p, n, views[i], id, vis, c);
+            let (through, fog_colour) = self.fog_segment(&ray[i], r[i].t);
+            colour[i] += throughput[i] * (1.0 - through) * fog_colour;
+            throughput[i] *= through;
+            let reflects = depth < self.plan.bounces
+                && RenderPlan::bit(self.plan.reflective, self.material_index(id));
+            let m = scene.material(id);
+            let weight = if reflects {
+                if e.reflections.fresnel {
+                    fresnel_schlick(n.dot(-ray[i].dir).max(0.0), Vec3::splat(m.reflectivity))
+                } else {
+                    Vec3::splat(m.reflectivity)
+                }
+            } else {
+                Vec3::ZERO
+            };
+            if (throughput[i] * weight).max_element() < e.reflections.min_weight {
+                colour[i] += throughput[i] * local;
+                *live &= !(1 << i);
+                continue;
+            }
+            colour[i] += throughput[i] * (Vec3::ONE - weight) * local;
+            throughput[i] *= weight;
+            let dir = ray[i].dir - 2.0 * ray[i].dir.dot(n) * n;
+            ray[i] = Ray {
+                origin: shadow_origin(p, n, scene.march.epsilon),
+                dir: dir.normalize_or(n),
+            };
+        }
+    }
+}
+
+/// The paths of a span's pixels between two bounces: what [`SceneShader::bounce`] carries.
+struct Paths {
+    /// Each pixel's colour so far.
+    colour: [Vec3; LANES],
+    /// What reaches the eye of the light along each lane's next ray.
+    throughput: [Vec3; LANES],
+    /// Each lane's ray of this bounce.
+    ray: [Ray; LANES],
+    /// The lanes whose path goes on.
+    live: u32,
+    /// Each lane's march along `ray`.
+    r: [MarchResult; LANES],
+}
+
+impl Paths {
+    /// The camera rays `rays` (lanes `active`) and their marches `first`.
+    fn new(rays: &[Ray; LANES], active: u32, first: &[MarchResult; LANES]) -> Paths {
+        Paths {
+            colour: [Vec3::ZERO; LANES],
+            throughput: [Vec3::ONE; LANES],
+            ray: *rays,
+            live: active & ((1 << LANES) - 1),
+            r: *first,
+        }
     }
 }
