@@ -226,7 +226,7 @@ impl MirrorRoom {
     /// than `near_walls`, `-sd_box(p, HALF - 0.5)`, so the union keeps the cubes' value. There
     /// the cells and the walls need not be evaluated: rays crossing the room's middle cost a
     /// box distance (and the sphere where it is near).
-    #[inline]
+    #[inline(always)]
     fn sample_x8(&self, p: Vec3x8) -> (F8, F8) {
         let near_walls = -sd_box_x8(p, Self::HALF - Vec3::splat(0.5));
         let cube = F8::splat(f32::from(Self::CUBE));
@@ -315,7 +315,7 @@ impl Sdf for MirrorRoom {
 
     const SIMD: bool = true;
 
-    #[inline]
+    #[inline(always)]
     fn distance_x8(&self, p: Vec3x8) -> F8 {
         self.sample_x8(p).0
     }
