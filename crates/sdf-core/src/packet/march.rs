@@ -59,7 +59,14 @@ pub fn march_x8_between<S: Sdf + ?Sized>(
     active: u32,
     settings: &MarchSettings,
 ) -> MarchX8 {
-    let mut m = MarchLanes::new(origin, dir, start, end, active, settings);
+    let segments = Segments {
+        origin,
+        dir,
+        start,
+        end,
+        active,
+    };
+    let mut m = MarchLanes::new(&segments, settings);
     while m.going() {
         m.step(sdf);
     }
@@ -93,8 +100,8 @@ pub fn march2_x8_between<S: Sdf + ?Sized>(
     b: &Segments,
     settings: &MarchSettings,
 ) -> [MarchX8; 2] {
-    let mut ma = MarchLanes::new(a.origin, a.dir, a.start, a.end, a.active, settings);
-    let mut mb = MarchLanes::new(b.origin, b.dir, b.start, b.end, b.active, settings);
+    let mut ma = MarchLanes::new(a, settings);
+    let mut mb = MarchLanes::new(b, settings);
     while ma.going() && mb.going() {
         ma.step(sdf);
         mb.step(sdf);
@@ -135,16 +142,16 @@ struct MarchLanes {
 }
 
 impl MarchLanes {
-    /// Before the first step.
+    /// Before the first step of marching `segments`.
     #[inline(always)]
-    fn new(
-        origin: Vec3x8,
-        dir: Vec3x8,
-        start: F8,
-        end: F8,
-        active: u32,
-        settings: &MarchSettings,
-    ) -> MarchLanes {
+    fn new(segments: &Segments, settings: &MarchSettings) -> MarchLanes {
+        let Segments {
+            origin,
+            dir,
+            start,
+            end,
+            active,
+        } = *segments;
         let idle = MarchResult {
             outcome: Outcome::Miss,
             t: 0.0,
