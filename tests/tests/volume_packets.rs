@@ -276,6 +276,79 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
 }
 
 #[test]
+fn odd_lanes_and_lanes_spent_at_different_steps_equal_the_plain_march() {
+    // Rays along the axes (zero direction components: infinite slab bounds, NaN ones on a
+    // face), from inside the box and from its faces, NaN directions, and `t_max` of NaN, 0,
+    // −∞ and ∞; dense clouds with a transmittance floor, so the lanes are spent (the
+    // lane-wise `T`) at different steps while others march on.
+    let base = CloudsScene::volume(2.0);
+    let sun = Some((Vec3::new(0.0, 1.0, 0.0), Vec3::splat(2.5)));
+    let dirs = [
+        Vec3::X,
+        -Vec3::Y,
+        Vec3::new(0.0, -0.0, 1.0),
+        Vec3::new(0.6, 0.0, 0.8),
+        Vec3::new(f32::NAN, 0.0, 1.0),
+        Vec3::new(0.3, -0.4, 0.866).normalize(),
+        Vec3::new(-0.0, 1.0, 0.0),
+        Vec3::new(0.5, 0.1, -0.86).normalize(),
+    ];
+    let t_maxes = [f32::INFINITY, f32::NAN, 0.0, f32::NEG_INFINITY, 3.0, 40.0];
+    let (mut spent, mut mixed) = (0, 0);
+    for (density, floor) in [(1.5, 0.0), (8.0, 0.05), (30.0, 0.3)] {
+        let v = Volume {
+            density,
+            min_transmittance: floor,
+            ..base
+        };
+        v.validate().unwrap();
+        let mut lattice = Lattice::default();
+        lattice.fill(&v);
+        for k in 0..24_usize {
+            let rays: [Ray; LANES] = std::array::from_fn(|i| {
+                let f = (k * LANES + i) as f32 * 0.173;
+                let origin = match (k + i) % 3 {
+                    // On the box's bottom face, inside it, and outside it.
+                    0 => Vec3::new(f.sin() * 5.0, v.min.y, f.cos() * 5.0),
+                    1 => Vec3::new(f.cos() * 4.0, 2.0 + f.sin(), -3.0),
+                    _ => Vec3::new(-12.0, 2.5, f.sin() * 4.0),
+                };
+                Ray {
+                    origin,
+                    dir: dirs[(k + i * 3) % dirs.len()],
+                }
+            });
+            let t_max: [f32; LANES] = std::array::from_fn(|i| t_maxes[(k * 5 + i) % t_maxes.len()]);
+            let (mut cp, mut cs) = (Counters::default(), Counters::default());
+            let got = v.integrate_lattice_x8(&rays, &t_max, 0xff, sun, Some(&lattice), &mut cp);
+            let mut steps = Vec::new();
+            for i in 0..LANES {
+                let want = v.integrate(&rays[i], t_max[i], sun, &mut cs);
+                assert!(
+                    same(got[i].transmittance, want.transmittance)
+                        && got[i].steps == want.steps
+                        && (0..3).all(|c| same(got[i].radiance[c], want.radiance[c])),
+                    "density {density} packet {k} lane {i} {:?}: {:?} vs {want:?}",
+                    rays[i],
+                    got[i]
+                );
+                if floor > 0.0 && want.transmittance < floor {
+                    spent += 1;
+                    steps.push(want.steps);
+                }
+            }
+            assert_eq!(cp, cs, "density {density} packet {k}");
+            // Spent lanes of one packet at different steps.
+            mixed += usize::from(steps.iter().any(|&s| s != steps[0]));
+        }
+    }
+    assert!(
+        spent > 20 && mixed > 5,
+        "{spent} lanes spent, {mixed} packets mixed"
+    );
+}
+
+#[test]
 fn chapter_12_frames_equal_the_pixel_by_pixel_shader() {
     const W: u32 = 160;
     const H: u32 = 90;

@@ -263,9 +263,10 @@ impl Volume {
                     }
                 }
             }
-            // Dense: the fixed step; empty: the jump past the empty ball (adaptive).
+            // Dense: the fixed step; empty: the jump past the empty ball (adaptive). `max`,
+            // not `fast_max`: a NaN `raw` (a NaN ray) takes `dt`, as `f32::max` does.
             let empty_step = if self.adaptive {
-                dt.fast_max(half * dt - raw * inv)
+                dt.max(half * dt - raw * inv)
             } else {
                 dt
             };
