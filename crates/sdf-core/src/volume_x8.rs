@@ -56,6 +56,41 @@ fn lane_mask(bits: u32) -> F8 {
     }))
 }
 
+/// `ray_box(ray, min, max).map_or(0.0, |t| t.y)` of the eight rays from `origin` along `dir`,
+/// lane by lane bit for bit: the same products, and glam's `min`/`max` rule (`a < b ? a : b`,
+/// so a NaN product from a zero direction component picks the other operand) as blends.
+#[inline(always)]
+fn ray_box_exit_x8(origin: Vec3x8, dir: Vec3, min: Vec3, max: Vec3) -> F8 {
+    let inv = dir.recip();
+    let slab = |o: F8, lo: f32, hi: f32, inv: f32| {
+        let a = (F8::splat(lo) - o) * F8::splat(inv);
+        let b = (F8::splat(hi) - o) * F8::splat(inv);
+        (a.cmp_lt(b).blend(a, b), a.cmp_gt(b).blend(a, b))
+    };
+    let (nx, fx) = slab(origin.x, min.x, max.x, inv.x);
+    let (ny, fy) = slab(origin.y, min.y, max.y, inv.y);
+    let (nz, fz) = slab(origin.z, min.z, max.z, inv.z);
+    let (lt, gt) = (
+        |a: F8, b: F8| a.cmp_lt(b).blend(a, b),
+        |a: F8, b: F8| a.cmp_gt(b).blend(a, b),
+    );
+    // `max_element` then `f32::max(0)` (NaN gives 0), and `min_element`.
+    let t0 = gt(nx, gt(ny, nz));
+    let t0 = t0.cmp_gt(F8::ZERO).blend(t0, F8::ZERO);
+    let t1 = lt(fx, lt(fy, fz));
+    let hit = t0.cmp_le(t1) & t1.abs().cmp_lt(F8::splat(f32::INFINITY));
+    hit.blend(t1, F8::ZERO)
+}
+
+/// `f(i)` for each lane `i` whose bit is set in `bits`, lowest first.
+#[inline(always)]
+fn for_bits(mut bits: u32, mut f: impl FnMut(usize)) {
+    while bits != 0 {
+        f(bits.trailing_zeros() as usize);
+        bits &= bits - 1;
+    }
+}
+
 /// A dense sample waiting for its light march: its lane, midpoint and weight `T (1 − ΔT)`.
 #[derive(Clone, Copy, Debug, Default)]
 struct Dense {
@@ -212,6 +247,8 @@ impl Volume {
         let most = F8::splat(self.max_steps as f32); // exact: at most 100 000
         let mut steps = F8::ZERO;
         let mut livem = lane_mask(live);
+        // Each lane's transmittance `T` (written to `out` at the end).
+        let mut trans = F8::ONE;
         let mut corners = CornerCache::default();
         // The widest interval of `raw` that can still settle a sample as a plain empty step.
         let reach = 0.5 * self.step / inv_l;
@@ -240,28 +277,33 @@ impl Volume {
             );
             steps += livem & F8::ONE;
             let dense = raw.cmp_gt(F8::ZERO) & livem;
-            let mut bits = dense.move_mask() as u32;
+            let bits = dense.move_mask() as u32;
             let mut spent = 0u32;
             if bits != 0 {
-                let (raw, dt, pm) = (raw.to_array(), dt.to_array(), pm.to_lanes());
-                while bits != 0 {
-                    let i = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let rho = self.density_of(raw[i]);
-                    let dtr = (-self.sigma * rho * dt[i]).exp();
-                    if sun.is_some() {
-                        let w = out[i].transmittance * (1.0 - dtr);
-                        self.queue_dense(&mut queue, i, pm[i], w, sun, &phase, &mut out, c);
-                    } else {
-                        let o = &mut out[i];
-                        o.radiance += o.transmittance * (1.0 - dtr) * self.albedo * self.ambient;
-                    }
-                    let o = &mut out[i];
-                    o.transmittance *= dtr;
-                    if o.transmittance < self.min_transmittance {
-                        spent |= 1 << i;
-                    }
+                // `−σ ρ Δt` lane-wise in the plain order, its `exp` lane by lane (libm's, as
+                // the plain march), the weight `T (1 − ΔT)` and the new `T` lane-wise.
+                let arg = (F8::splat(-self.sigma) * self.density_of_x8(raw) * dt).to_array();
+                let mut dtr = [1.0_f32; LANES];
+                for_bits(bits, |i| dtr[i] = arg[i].exp());
+                let dtr = F8::from(dtr);
+                let w = (trans * (F8::ONE - dtr)).to_array();
+                if sun.is_some() {
+                    for_bits(bits, |i| {
+                        let p = Vec3::new(
+                            pm.x.as_array_ref()[i],
+                            pm.y.as_array_ref()[i],
+                            pm.z.as_array_ref()[i],
+                        );
+                        self.queue_dense(&mut queue, i, p, w[i], sun, &phase, &mut out, c);
+                    });
+                } else {
+                    for_bits(bits, |i| {
+                        out[i].radiance += w[i] * self.albedo * self.ambient
+                    });
                 }
+                trans = dense.blend(trans * dtr, trans);
+                let low = trans.cmp_lt(F8::splat(self.min_transmittance)) & dense;
+                spent = low.move_mask() as u32;
             }
             // Dense: the fixed step; empty: the jump past the empty ball (adaptive). `max`,
             // not `fast_max`: a NaN `raw` (a NaN ray) takes `dt`, as `f32::max` does.
@@ -297,9 +339,9 @@ impl Volume {
                 endv = pick(endv);
             }
         }
-        let steps = steps.to_array();
-        for (o, s) in out.iter_mut().zip(steps) {
-            o.steps = s as u32;
+        let (steps, trans) = (steps.to_array(), trans.to_array());
+        for ((o, s), t) in out.iter_mut().zip(steps).zip(trans) {
+            (o.steps, o.transmittance) = (s as u32, t);
         }
         self.flush(&mut queue, sun, &phase, &mut out, c);
         for o in &out {
@@ -378,14 +420,8 @@ impl Volume {
         lattice: Option<&Lattice>,
         c: &mut Counters,
     ) -> [f32; LANES] {
-        let exit = F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
-            let ray = Ray {
-                origin: dense[k].p,
-                dir: l,
-            };
-            ray_box(&ray, self.min, self.max).map_or(0.0, |t| t.y)
-        }));
         let origin = Vec3x8::from_lanes(&std::array::from_fn(|k| dense[k].p));
+        let exit = ray_box_exit_x8(origin, l, self.min, self.max);
         let (dir, step, half) = (Vec3x8::splat(l), F8::splat(self.light_step), F8::splat(0.5));
         let lanes = lane_mask((1u32 << g) - 1);
         let mut t = F8::ZERO;
@@ -436,5 +472,53 @@ impl Volume {
             DensityField::Clouds { .. } => F8::splat(self.density) * raw.fast_min(F8::ONE),
         };
         raw.cmp_gt(F8::ZERO).blend(rho, F8::ZERO)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lane_exits_are_ray_box_bit_for_bit_on_faces_edges_and_axis_directions() {
+        let (min, max) = (Vec3::new(-6.0, 1.0, -6.0), Vec3::new(6.0, 3.5, 6.0));
+        // Points inside, on faces, edges and corners, outside; directions along the axes
+        // (a zero component: infinite slabs, and NaN products on a face), with −0, diagonal.
+        let coords = [-7.0, -6.0, -0.0, 0.0, 1.0, 2.25, 3.5, 6.0, 1e-30];
+        let dirs = [
+            Vec3::X,
+            -Vec3::Y,
+            Vec3::new(0.0, -0.0, 1.0),
+            Vec3::new(-0.0, 1.0, 0.0),
+            Vec3::new(0.3, 0.8, -0.52).normalize(),
+            Vec3::new(1e-30, 1.0, 0.0),
+        ];
+        let (mut hits, mut misses, mut nan, mut k) = (0, 0, 0, 0_usize);
+        for dir in dirs {
+            for _ in 0..200 {
+                let p: [Vec3; LANES] = std::array::from_fn(|i| {
+                    let c = |s: usize| coords[(k * 7 + i * s) % coords.len()];
+                    Vec3::new(c(1), c(3), c(5))
+                });
+                k += 1;
+                let got = ray_box_exit_x8(Vec3x8::from_lanes(&p), dir, min, max).to_array();
+                for (g, &origin) in got.iter().zip(&p) {
+                    let want = ray_box(&Ray { origin, dir }, min, max).map_or(0.0, |t| t.y);
+                    assert_eq!(g.to_bits(), want.to_bits(), "{origin} {dir}: {g} vs {want}");
+                    // A face along a zero direction component: `0 · ∞`, a NaN slab bound.
+                    let on_face = |a: usize| origin[a] == min[a] || origin[a] == max[a];
+                    nan += usize::from((0..3).any(|a| dir[a] == 0.0 && on_face(a)));
+                    if want > 0.0 {
+                        hits += 1;
+                    } else {
+                        misses += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            hits > 1000 && misses > 1000 && nan > 500,
+            "{hits} {misses} {nan}"
+        );
     }
 }

@@ -221,7 +221,7 @@ pub struct CornerCache {
 
 /// [`value_noise3_x8`] through `slot` of a [`CornerCache`], a missing cell's corners from
 /// `table` where it holds them; `exact`: `p` is known to pass [`exact_cells`].
-#[inline]
+#[inline(always)]
 fn value_noise3_cached_x8(
     p: Vec3x8,
     slot: &mut Option<CellCorners>,
