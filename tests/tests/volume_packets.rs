@@ -11,12 +11,19 @@ use sdf_core::packet::{Vec3x8, LANES};
 use sdf_core::procedural::{fbm3, value_noise3};
 use sdf_core::scenes::CloudsScene;
 use sdf_core::shading::PixelShader;
-use sdf_core::volume::{DensityField, Volume, VolumeShader};
+use sdf_core::volume::{DensityField, Volume, VolumeSample, VolumeShader};
 use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8, CornerCache, Lattice};
 use sdf_core::Ray;
 
 fn same(a: f32, b: f32) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// The same transmittance, radiance (bit for bit) and step count.
+fn same_sample(a: &VolumeSample, b: &VolumeSample) -> bool {
+    same(a.transmittance, b.transmittance)
+        && a.steps == b.steps
+        && (0..3).all(|c| same(a.radiance[c], b.radiance[c]))
 }
 
 fn lanes(points: [Vec3; LANES]) -> Vec3x8 {
@@ -246,9 +253,7 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                     }
                     let want = v.integrate(&rays[i], t_max[i], sun, &mut cs);
                     assert!(
-                        same(got[i].transmittance, want.transmittance)
-                            && got[i].steps == want.steps
-                            && (0..3).all(|c| same(got[i].radiance[c], want.radiance[c])),
+                        same_sample(&got[i], &want),
                         "{v:?} sun {sun:?} packet {k} lane {i}: {:?} vs {want:?}",
                         got[i]
                     );
@@ -260,9 +265,7 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                         v.integrate_lattice_x8(&rays, &t_max, active, sun, Some(lattice), &mut cl);
                     for i in 0..LANES {
                         assert!(
-                            same(with[i].transmittance, got[i].transmittance)
-                                && with[i].steps == got[i].steps
-                                && (0..3).all(|c| same(with[i].radiance[c], got[i].radiance[c])),
+                            same_sample(&with[i], &got[i]),
                             "{v:?} sun {sun:?} packet {k} lane {i} with a lattice"
                         );
                     }
@@ -325,9 +328,7 @@ fn odd_lanes_and_lanes_spent_at_different_steps_equal_the_plain_march() {
             for i in 0..LANES {
                 let want = v.integrate(&rays[i], t_max[i], sun, &mut cs);
                 assert!(
-                    same(got[i].transmittance, want.transmittance)
-                        && got[i].steps == want.steps
-                        && (0..3).all(|c| same(got[i].radiance[c], want.radiance[c])),
+                    same_sample(&got[i], &want),
                     "density {density} packet {k} lane {i} {:?}: {:?} vs {want:?}",
                     rays[i],
                     got[i]
