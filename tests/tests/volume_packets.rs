@@ -11,12 +11,19 @@ use sdf_core::packet::{Vec3x8, LANES};
 use sdf_core::procedural::{fbm3, value_noise3};
 use sdf_core::scenes::CloudsScene;
 use sdf_core::shading::PixelShader;
-use sdf_core::volume::{DensityField, Volume, VolumeShader};
+use sdf_core::volume::{DensityField, Volume, VolumeSample, VolumeShader};
 use sdf_core::volume_x8::{fbm3_x8, value_noise3_x8, CornerCache, Lattice};
 use sdf_core::Ray;
 
 fn same(a: f32, b: f32) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// The same transmittance, radiance (bit for bit) and step count.
+fn same_sample(a: &VolumeSample, b: &VolumeSample) -> bool {
+    same(a.transmittance, b.transmittance)
+        && a.steps == b.steps
+        && (0..3).all(|c| same(a.radiance[c], b.radiance[c]))
 }
 
 fn lanes(points: [Vec3; LANES]) -> Vec3x8 {
@@ -246,9 +253,7 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                     }
                     let want = v.integrate(&rays[i], t_max[i], sun, &mut cs);
                     assert!(
-                        same(got[i].transmittance, want.transmittance)
-                            && got[i].steps == want.steps
-                            && (0..3).all(|c| same(got[i].radiance[c], want.radiance[c])),
+                        same_sample(&got[i], &want),
                         "{v:?} sun {sun:?} packet {k} lane {i}: {:?} vs {want:?}",
                         got[i]
                     );
@@ -260,9 +265,7 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
                         v.integrate_lattice_x8(&rays, &t_max, active, sun, Some(lattice), &mut cl);
                     for i in 0..LANES {
                         assert!(
-                            same(with[i].transmittance, got[i].transmittance)
-                                && with[i].steps == got[i].steps
-                                && (0..3).all(|c| same(with[i].radiance[c], got[i].radiance[c])),
+                            same_sample(&with[i], &got[i]),
                             "{v:?} sun {sun:?} packet {k} lane {i} with a lattice"
                         );
                     }
@@ -273,6 +276,77 @@ fn eight_rays_in_lockstep_equal_the_plain_march_ray_by_ray() {
         }
     }
     assert!(packets > 500);
+}
+
+#[test]
+fn odd_lanes_and_lanes_spent_at_different_steps_equal_the_plain_march() {
+    // Rays along the axes (zero direction components: infinite slab bounds, NaN ones on a
+    // face), from inside the box and from its faces, NaN directions, and `t_max` of NaN, 0,
+    // −∞ and ∞; dense clouds with a transmittance floor, so the lanes are spent (the
+    // lane-wise `T`) at different steps while others march on.
+    let base = CloudsScene::volume(2.0);
+    let sun = Some((Vec3::new(0.0, 1.0, 0.0), Vec3::splat(2.5)));
+    let dirs = [
+        Vec3::X,
+        -Vec3::Y,
+        Vec3::new(0.0, -0.0, 1.0),
+        Vec3::new(0.6, 0.0, 0.8),
+        Vec3::new(f32::NAN, 0.0, 1.0),
+        Vec3::new(0.3, -0.4, 0.866).normalize(),
+        Vec3::new(-0.0, 1.0, 0.0),
+        Vec3::new(0.5, 0.1, -0.86).normalize(),
+    ];
+    let t_maxes = [f32::INFINITY, f32::NAN, 0.0, f32::NEG_INFINITY, 3.0, 40.0];
+    let (mut spent, mut mixed) = (0, 0);
+    for (density, floor) in [(1.5, 0.0), (8.0, 0.05), (30.0, 0.3)] {
+        let v = Volume {
+            density,
+            min_transmittance: floor,
+            ..base
+        };
+        v.validate().unwrap();
+        let mut lattice = Lattice::default();
+        lattice.fill(&v);
+        for k in 0..24_usize {
+            let rays: [Ray; LANES] = std::array::from_fn(|i| {
+                let f = (k * LANES + i) as f32 * 0.173;
+                let origin = match (k + i) % 3 {
+                    // On the box's bottom face, inside it, and outside it.
+                    0 => Vec3::new(f.sin() * 5.0, v.min.y, f.cos() * 5.0),
+                    1 => Vec3::new(f.cos() * 4.0, 2.0 + f.sin(), -3.0),
+                    _ => Vec3::new(-12.0, 2.5, f.sin() * 4.0),
+                };
+                Ray {
+                    origin,
+                    dir: dirs[(k + i * 3) % dirs.len()],
+                }
+            });
+            let t_max: [f32; LANES] = std::array::from_fn(|i| t_maxes[(k * 5 + i) % t_maxes.len()]);
+            let (mut cp, mut cs) = (Counters::default(), Counters::default());
+            let got = v.integrate_lattice_x8(&rays, &t_max, 0xff, sun, Some(&lattice), &mut cp);
+            let mut steps = Vec::new();
+            for i in 0..LANES {
+                let want = v.integrate(&rays[i], t_max[i], sun, &mut cs);
+                assert!(
+                    same_sample(&got[i], &want),
+                    "density {density} packet {k} lane {i} {:?}: {:?} vs {want:?}",
+                    rays[i],
+                    got[i]
+                );
+                if floor > 0.0 && want.transmittance < floor {
+                    spent += 1;
+                    steps.push(want.steps);
+                }
+            }
+            assert_eq!(cp, cs, "density {density} packet {k}");
+            // Spent lanes of one packet at different steps.
+            mixed += usize::from(steps.iter().any(|&s| s != steps[0]));
+        }
+    }
+    assert!(
+        spent > 20 && mixed > 5,
+        "{spent} lanes spent, {mixed} packets mixed"
+    );
 }
 
 #[test]

@@ -18,7 +18,8 @@
 //!   it adds: `L += w · albedo · (ambient + sun · T_sun · phase)` with `w = T (1 − ΔT)` known
 //!   at the sample. So the dense samples are queued with their `w`, and their light-march
 //!   samples are evaluated eight at a time (full packets whatever the lanes do); each lane's
-//!   sums are then taken in the plain order.
+//!   sums are then taken in the plain order (`volume_x8/light.rs`; the exit from the box in
+//!   lanes too).
 //! - The noise (`volume_x8/noise.rs`) stops before its last octaves where a bound on them
 //!   (each value noise lies in `[-1, 1]`) settles every lane: a camera sample surely empty
 //!   that takes the plain step, a light sample surely empty or surely at `raw >= 1`. A
@@ -28,21 +29,21 @@
 //! Under [`crate::accel::textbook`] the volume shader does not come here.
 
 mod lattice;
+mod light;
 mod noise;
 
 use glam::Vec3;
-use wide::{CmpGe, CmpGt, CmpLe, CmpLt};
+use wide::{CmpGt, CmpLe, CmpLt};
 
 pub use lattice::Lattice;
+use light::LightQueue;
 pub use noise::{fbm3_x8, value_noise3_x8, CornerCache};
 use noise::{fbm3_x8_with, BOUND_SLACK};
 
 use crate::counters::Counters;
 use crate::packet::{Vec3x8, F8, LANES};
 use crate::ray::Ray;
-use crate::volume::{
-    henyey_greenstein, ray_box, DensityField, Volume, VolumeSample, LIGHT_OCTAVES,
-};
+use crate::volume::{henyey_greenstein, ray_box, DensityField, Volume, VolumeSample};
 
 /// The lanes whose bit is set in `bits`, as a mask.
 #[inline]
@@ -56,28 +57,13 @@ fn lane_mask(bits: u32) -> F8 {
     }))
 }
 
-/// A dense sample waiting for its light march: its lane, midpoint and weight `T (1 − ΔT)`.
-#[derive(Clone, Copy, Debug, Default)]
-struct Dense {
-    lane: usize,
-    p: Vec3,
-    w: f32,
-}
-
-/// Most dense samples queued before their light is worked out.
-const QUEUE: usize = 64;
-
-/// Light-march steps whose noise corners are kept between groups (step `j` of one group of
-/// eight dense samples lies next to step `j` of the group before).
-const LIGHT_CACHED: usize = 4;
-
-/// Queued dense samples of a packet, the corner caches of their light marches, and the
-/// lattice table the march takes corners from.
-struct LightQueue<'a> {
-    dense: [Dense; QUEUE],
-    n: usize,
-    corners: [CornerCache; LIGHT_CACHED],
-    lattice: Option<&'a Lattice>,
+/// `f(i)` for each lane `i` whose bit is set in `bits`, lowest first.
+#[inline(always)]
+fn for_bits(mut bits: u32, mut f: impl FnMut(usize)) {
+    while bits != 0 {
+        f(bits.trailing_zeros() as usize);
+        bits &= bits - 1;
+    }
 }
 
 impl Volume {
@@ -192,12 +178,7 @@ impl Volume {
             }
         }
         let inv_l = 1.0 / self.lipschitz();
-        let mut queue = LightQueue {
-            dense: [Dense::default(); QUEUE],
-            n: 0,
-            corners: [CornerCache::default(); LIGHT_CACHED],
-            lattice,
-        };
+        let mut queue = LightQueue::new(lattice);
         // The lanes' rays, positions and step counts in SIMD lanes; each line below is the
         // plain loop's arithmetic lane-wise (`Ray::at`, `step.min(end − t)`, the jump).
         // Lanes that are not marching follow a live one (same ray, same steps), so the
@@ -212,6 +193,8 @@ impl Volume {
         let most = F8::splat(self.max_steps as f32); // exact: at most 100 000
         let mut steps = F8::ZERO;
         let mut livem = lane_mask(live);
+        // Each lane's transmittance `T` (written to `out` at the end).
+        let mut trans = F8::ONE;
         let mut corners = CornerCache::default();
         // The widest interval of `raw` that can still settle a sample as a plain empty step.
         let reach = 0.5 * self.step / inv_l;
@@ -240,32 +223,38 @@ impl Volume {
             );
             steps += livem & F8::ONE;
             let dense = raw.cmp_gt(F8::ZERO) & livem;
-            let mut bits = dense.move_mask() as u32;
+            let bits = dense.move_mask() as u32;
             let mut spent = 0u32;
             if bits != 0 {
-                let (raw, dt, pm) = (raw.to_array(), dt.to_array(), pm.to_lanes());
-                while bits != 0 {
-                    let i = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let rho = self.density_of(raw[i]);
-                    let dtr = (-self.sigma * rho * dt[i]).exp();
-                    if sun.is_some() {
-                        let w = out[i].transmittance * (1.0 - dtr);
-                        self.queue_dense(&mut queue, i, pm[i], w, sun, &phase, &mut out, c);
-                    } else {
-                        let o = &mut out[i];
-                        o.radiance += o.transmittance * (1.0 - dtr) * self.albedo * self.ambient;
-                    }
-                    let o = &mut out[i];
-                    o.transmittance *= dtr;
-                    if o.transmittance < self.min_transmittance {
-                        spent |= 1 << i;
-                    }
+                // `−σ ρ Δt` lane-wise in the plain order, its `exp` lane by lane (libm's, as
+                // the plain march), the weight `T (1 − ΔT)` and the new `T` lane-wise.
+                let arg = (F8::splat(-self.sigma) * self.density_of_x8(raw) * dt).to_array();
+                let mut dtr = [1.0_f32; LANES];
+                for_bits(bits, |i| dtr[i] = arg[i].exp());
+                let dtr = F8::from(dtr);
+                let w = (trans * (F8::ONE - dtr)).to_array();
+                if sun.is_some() {
+                    for_bits(bits, |i| {
+                        let p = Vec3::new(
+                            pm.x.as_array_ref()[i],
+                            pm.y.as_array_ref()[i],
+                            pm.z.as_array_ref()[i],
+                        );
+                        self.queue_dense(&mut queue, i, p, w[i], sun, &phase, &mut out, c);
+                    });
+                } else {
+                    for_bits(bits, |i| {
+                        out[i].radiance += w[i] * self.albedo * self.ambient
+                    });
                 }
+                trans = dense.blend(trans * dtr, trans);
+                let low = trans.cmp_lt(F8::splat(self.min_transmittance)) & dense;
+                spent = low.move_mask() as u32;
             }
-            // Dense: the fixed step; empty: the jump past the empty ball (adaptive).
+            // Dense: the fixed step; empty: the jump past the empty ball (adaptive). `max`,
+            // not `fast_max`: a NaN `raw` (a NaN ray) takes `dt`, as `f32::max` does.
             let empty_step = if self.adaptive {
-                dt.fast_max(half * dt - raw * inv)
+                dt.max(half * dt - raw * inv)
             } else {
                 dt
             };
@@ -296,135 +285,15 @@ impl Volume {
                 endv = pick(endv);
             }
         }
-        let steps = steps.to_array();
-        for (o, s) in out.iter_mut().zip(steps) {
-            o.steps = s as u32;
+        let (steps, trans) = (steps.to_array(), trans.to_array());
+        for ((o, s), t) in out.iter_mut().zip(steps).zip(trans) {
+            (o.steps, o.transmittance) = (s as u32, t);
         }
         self.flush(&mut queue, sun, &phase, &mut out, c);
         for o in &out {
             c.volume_steps += u64::from(o.steps);
         }
         out
-    }
-
-    /// Queue the dense sample of lane `lane` at `p` (weight `w`); a full queue is worked
-    /// out first.
-    #[allow(clippy::too_many_arguments)]
-    #[inline]
-    fn queue_dense(
-        &self,
-        q: &mut LightQueue<'_>,
-        lane: usize,
-        p: Vec3,
-        w: f32,
-        sun: Option<(Vec3, Vec3)>,
-        phase: &[f32; LANES],
-        out: &mut [VolumeSample; LANES],
-        c: &mut Counters,
-    ) {
-        if q.n == QUEUE {
-            self.flush(q, sun, phase, out, c);
-        }
-        q.dense[q.n] = Dense { lane, p, w };
-        q.n += 1;
-    }
-
-    /// Work out the light of every queued dense sample, eight samples' light marches in
-    /// lockstep (`sun_transmittance`'s loop lane-wise, each lane's optical depth summed in
-    /// its own order), and add it to its lane, in the order the samples were queued.
-    fn flush(
-        &self,
-        q: &mut LightQueue<'_>,
-        sun: Option<(Vec3, Vec3)>,
-        phase: &[f32; LANES],
-        out: &mut [VolumeSample; LANES],
-        c: &mut Counters,
-    ) {
-        let n = std::mem::take(&mut q.n);
-        let Some((l, radiance)) = sun else {
-            return;
-        };
-        for group in (0..n).step_by(LANES) {
-            let g = LANES.min(n - group);
-            let dense: [Dense; LANES] = std::array::from_fn(|k| q.dense[group + k.min(g - 1)]);
-            let mut depth = [0.0_f32; LANES];
-            if self.light_march {
-                depth = self.light_depths_x8(&dense, g, l, &mut q.corners, q.lattice, c);
-            }
-            for (d, depth) in dense.iter().zip(depth).take(g) {
-                let ts = if self.light_march {
-                    (-self.sigma * depth).exp()
-                } else {
-                    1.0
-                };
-                let mut light = self.ambient;
-                light += radiance * (ts * phase[d.lane]);
-                out[d.lane].radiance += d.w * self.albedo * light;
-            }
-        }
-    }
-
-    /// The optical depths of the light marches of the first `g` of `dense` toward `l`:
-    /// `sun_transmittance`'s loop with the eight marches in SIMD lanes (each lane's step,
-    /// midpoint and sum are the plain one's operations in the plain order, so every depth is
-    /// the plain one bit for bit), step `j`'s noise corners kept in `corners[j]`.
-    fn light_depths_x8(
-        &self,
-        dense: &[Dense; LANES],
-        g: usize,
-        l: Vec3,
-        corners: &mut [CornerCache; LIGHT_CACHED],
-        lattice: Option<&Lattice>,
-        c: &mut Counters,
-    ) -> [f32; LANES] {
-        let exit = F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
-            let ray = Ray {
-                origin: dense[k].p,
-                dir: l,
-            };
-            ray_box(&ray, self.min, self.max).map_or(0.0, |t| t.y)
-        }));
-        let origin = Vec3x8::from_lanes(&std::array::from_fn(|k| dense[k].p));
-        let (dir, step, half) = (Vec3x8::splat(l), F8::splat(self.light_step), F8::splat(0.5));
-        let lanes = lane_mask((1u32 << g) - 1);
-        let mut t = F8::ZERO;
-        let mut depth = F8::ZERO;
-        for j in 0..self.light_steps as usize {
-            let marching = t.cmp_lt(exit) & lanes;
-            let bits = marching.move_mask() as u32;
-            if bits == 0 {
-                break;
-            }
-            let dl = step.fast_min(exit - t);
-            let at = origin + dir * (t + half * dl);
-            // Lanes that are done take a marching lane's point (their value is not used; the
-            // eight points stay together and share noise cells).
-            let f = bits.trailing_zeros() as usize;
-            let pick = |v: F8| marching.blend(v, F8::splat(v.as_array_ref()[f]));
-            let p = Vec3x8 {
-                x: pick(at.x),
-                y: pick(at.y),
-                z: pick(at.z),
-            };
-            // Where every marching lane is surely empty (density 0) or surely at `raw >= 1`
-            // (density `density`), the octaves left cannot change the sum: 0 and 1 act the same.
-            let raw = self.raw_octaves_x8_with(
-                p,
-                LIGHT_OCTAVES,
-                corners.get_mut(j),
-                lattice,
-                |lo, hi, _| {
-                    let (empty, full) = (hi.cmp_le(F8::ZERO), lo.cmp_ge(F8::ONE));
-                    (empty | full | !marching)
-                        .all()
-                        .then(|| full.blend(F8::ONE, F8::ZERO))
-                },
-            );
-            depth = marching.blend(depth + self.density_of_x8(raw) * dl, depth);
-            t = marching.blend(t + dl, t);
-            c.volume_light_steps += u64::from(bits.count_ones());
-        }
-        depth.to_array()
     }
 
     /// [`Volume::density_of`] lane-wise, bit for bit.
