@@ -132,3 +132,98 @@ fn rays_in_lanes_are_shaded_as_each_ray_alone() {
     }
     assert!(shaded > 3000, "{shaded}");
 }
+
+/// The same bits, or both NaN (a NaN's payload is not part of the definition).
+fn same(a: Vec3, b: Vec3) -> bool {
+    (0..3).all(|c| a[c].to_bits() == b[c].to_bits() || (a[c].is_nan() && b[c].is_nan()))
+}
+
+/// `radiance_of_ray_lanes_x8` of odd rays against `radiance` ray by ray: directions that
+/// are not unit (up steeper than the zenith, so the sky's clamp bites), zero, NaN or
+/// infinite, origins NaN, infinite or far away, mixed in one packet with ordinary rays (the
+/// direct light and the sky are summed in lanes, with masks per light and outcome). Without
+/// `nan_dirs` the directions with a NaN component are left out.
+fn assert_odd_rays_are_shaded_as_each_ray_alone<S: sdf_core::Sdf>(
+    scene: &Scene<S>,
+    label: &str,
+    nan_dirs: bool,
+) {
+    use sdf_core::ray::Ray;
+    use sdf_core::shading::packet_of;
+    let shader = SceneShader::new(scene);
+    let (nan, inf) = (f32::NAN, f32::INFINITY);
+    let eye = scene.camera.eye;
+    let forward = scene.camera.forward;
+    let odd_dirs = [
+        Vec3::new(0.1, 2.5, 0.3),
+        Vec3::ZERO,
+        Vec3::new(nan, 0.2, 1.0),
+        Vec3::new(0.0, nan, 1.0),
+        Vec3::new(0.0, inf, 0.0),
+        Vec3::new(0.3, -inf, 1.0),
+        Vec3::new(-0.0, -0.0, -0.0),
+        Vec3::new(1e-39, -1e-39, 1e-39),
+        forward * 3.0,
+    ];
+    let odd_dirs: Vec<Vec3> = odd_dirs
+        .into_iter()
+        .filter(|d| nan_dirs || !d.is_nan())
+        .collect();
+    let odd_origins = [
+        Vec3::new(nan, 1.0, 0.0),
+        Vec3::splat(inf),
+        Vec3::new(0.0, -inf, 0.0),
+        Vec3::new(1e30, 2.0, -1e30),
+    ];
+    let (mut cp, mut cf) = (Counters::default(), Counters::default());
+    let mut lit = 0;
+    for k in 0..240usize {
+        let rays: [Ray; LANES] = std::array::from_fn(|i| {
+            let j = k * LANES + i;
+            let a = j as f32 * 0.61;
+            let aim = Vec3::new(a.sin() * 0.5, -0.05 - 0.35 * (a * 1.7).cos().abs(), 0.0);
+            let mut ray = Ray {
+                origin: eye,
+                dir: (forward + aim).normalize_or(Vec3::Z),
+            };
+            match j % 5 {
+                1 => ray.dir = odd_dirs[(j / 5) % odd_dirs.len()],
+                3 if j % 15 == 3 => ray.origin = odd_origins[(j / 15) % odd_origins.len()],
+                _ => {}
+            }
+            ray
+        });
+        let lanes = packet_of(&rays);
+        let (fast, steps) =
+            shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), LANES, &mut cf);
+        for (i, ray) in rays.iter().enumerate() {
+            let before = cp.primary_steps;
+            let want = shader.radiance(ray, &mut cp);
+            let marched = (cp.primary_steps - before) as u32;
+            assert_eq!(steps[i], marched, "{label}: {ray:?}: the march");
+            assert!(same(fast[i], want), "{label}: {ray:?}: {} vs {want}", fast[i]);
+            lit += usize::from(want.is_finite() && want != Vec3::ZERO);
+        }
+    }
+    assert_eq!(cp, cf, "{label}: counters");
+    assert!(lit > 1000, "{label}: only {lit} rays shaded");
+}
+
+#[test]
+fn odd_rays_in_lanes_are_shaded_as_each_ray_alone() {
+    use sdf_core::scenes::{BasicObjects, MaterialsScene, OcclusionScene};
+    use sdf_core::scene::{ShadingModel, Shadows};
+    let ch11 = CameraEffectsScene::scene(None, None);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&ch11, "ch11", true);
+    let basic = BasicObjects::scene(ShadingModel::BlinnPhong, Shadows::Hard);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&basic, "basic objects", true);
+    let soft = BasicObjects::scene(ShadingModel::Pbr, Shadows::Improved { k: 8.0 });
+    assert_odd_rays_are_shaded_as_each_ray_alone(&soft, "basic objects, PBR, soft", true);
+    let materials = MaterialsScene::scene(MaterialsScene::KINDS, true, 0.9);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&materials, "materials", true);
+    // Chapter 9's field in lanes is not its scalar field at NaN points (a NaN direction
+    // marches 10 steps in lanes and 6 alone, found by this test; the scene is outside this
+    // change), so its rays keep their directions' components numbers.
+    let ao = OcclusionScene::scene(Some(OcclusionScene::AO));
+    assert_odd_rays_are_shaded_as_each_ray_alone(&ao, "occlusion", false);
+}

@@ -21,6 +21,7 @@ use crate::sdf::Sdf;
 use crate::shading::PixelShader;
 use crate::shadows::{hard_shadow, shadow_origin, soft_shadow, soft_shadow_improved};
 
+mod light_lanes;
 mod rays_x8;
 mod reflect;
 mod span;

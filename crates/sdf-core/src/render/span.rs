@@ -9,25 +9,18 @@
 
 use glam::{Vec2, Vec3};
 
-use wide::CmpGt;
-
-use super::{LightTerms, RenderPlan, SceneShader, Vis, VIGNETTE_COLUMNS};
+use super::light_lanes::{lane_mask, sky_colour_x8};
+use super::{LightTerms, SceneShader, Vis, VIGNETTE_COLUMNS};
 use crate::accel::{march_layout_lanes_x8, textbook, FloorPlane, RayLanes};
 use crate::counters::Counters;
-use crate::lighting::sanitize_shininess;
-use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
 use crate::march::{MarchResult, Outcome};
 use crate::normals::DEFAULT_NORMAL_STEP;
-use crate::packet::{
-    hard_shadows_lanes_x8, march_x8, normal_x8, soft_shadows_lanes_x8, ShadowLanes, Vec3x8, F8,
-    LANES,
-};
+use crate::packet::{march_x8, normal_x8, Vec3x8, F8, LANES};
 use crate::post::vignette_axis;
 use crate::ray::Ray;
-use crate::scene::{LightKind, Material, ShadingModel, Shadows, MAX_LIGHTS};
+use crate::scene::{Material, MAX_LIGHTS};
 use crate::sdf::Sdf;
 use crate::shading::{packet_of, span_rays, PixelShader};
-use crate::shadows::{Penumbra, SoftShadowSettings};
 
 impl<S: Sdf> SceneShader<'_, S> {
     #[allow(clippy::too_many_arguments)]
@@ -159,116 +152,136 @@ impl<S: Sdf> SceneShader<'_, S> {
             Some((_, id)) => [id; LANES],
             None => scene.sdf.material_x8(at),
         });
-        let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
-        let mut terms = [LightTerms::default(); LANES];
         let mut lit = 0u32;
-        // The ambient occlusion of the lit lanes, eight at once (`occlusion::span_occlusion`).
-        let mut occlusion = None;
+        let mut procedural = 0u32;
         // Without reflections the light terms and shadows of the whole span are worked out
         // first: the terms in SIMD lanes where the model allows, every shadow ray of a light
-        // in one packet march; the per-pixel pass below then replays them.
+        // in one packet march. With nothing after the direct light (no reflection or fog) a
+        // lit lane's colour is that sum itself (its ambient term occluded by the packet AO),
+        // kept in lanes (`direct`): `radiance_from` would return exactly it, so it is summed
+        // there with the same counts (`packets.rs` and `part2_packets.rs` hold them equal).
+        // With fog the per-pixel pass below replays the terms and answers (`replayed`).
         let replay = self.plan.bounces == 0 && scene.effects.shading.uses_lights();
+        let direct_only = replay && !self.plan.fog && self.light_terms_have_packet_form();
+        let mut direct = None;
+        let mut replayed = None;
         if let (true, Some(normals), Some(materials)) = (replay, normals, materials) {
-            let mut points = [Vec3::ZERO; LANES];
-            let mut lit_normals = normals;
-            for i in 0..n {
-                let r = &results[i];
-                if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
-                    // The surface point as `radiance_from` finds it (same p, n and material).
-                    points[i] = ends[i];
-                    lit |= 1 << i;
+            // The surface points as `radiance_from` finds them (same p, n and material).
+            lit = surface_lanes;
+            let points = std::array::from_fn(|i| {
+                if lit & (1 << i) != 0 {
+                    ends[i]
+                } else {
+                    Vec3::ZERO
                 }
-            }
+            });
+            let mut lit_normals = normals;
             // Each lit lane's material and shading normal: a procedural lane's pattern is
             // evaluated here, once (counted where its colour is summed).
             let mut applied: [Option<Material>; LANES] = [None; LANES];
-            self.patterned_span(&points, &materials, lit, &mut lit_normals, &mut applied);
+            procedural =
+                self.patterned_span(&points, &materials, lit, &mut lit_normals, &mut applied);
             let mats: [&Material; LANES] = std::array::from_fn(|i| {
                 applied[i]
                     .as_ref()
                     .unwrap_or_else(|| scene.material(materials[i]))
             });
-            if self.light_terms_have_packet_form() {
-                self.light_terms_with_x8(
-                    &points,
-                    &lit_normals,
-                    &views,
-                    &materials,
-                    &mats,
-                    &mut terms,
-                );
+            if direct_only {
+                // (With fog the lanes take `radiance_from`, which estimates its own AO.)
+                let occlusion = self.plan.ambient_occlusion.as_ref().map(|ao| {
+                    crate::occlusion::span_occlusion(&scene.sdf, &points, &lit_normals, lit, ao)
+                });
+                let lanes = (at, Vec3x8::from_lanes(&lit_normals), back);
+                direct =
+                    Some(self.direct_x8(lanes, &materials, &mats, lit, occlusion.as_ref(), c));
             } else {
-                for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
-                    let (p, n) = (points[i], lit_normals[i]);
-                    terms[i] = self.light_terms(p, n, views[i], materials[i], mats[i]);
+                let mut terms = [LightTerms::default(); LANES];
+                if self.light_terms_have_packet_form() {
+                    self.light_terms_with_x8(
+                        &points,
+                        &lit_normals,
+                        &views,
+                        &materials,
+                        &mats,
+                        &mut terms,
+                    );
+                } else {
+                    for i in (0..LANES).filter(|i| lit & (1 << i) != 0) {
+                        let (p, n) = (points[i], lit_normals[i]);
+                        terms[i] = self.light_terms(p, n, views[i], materials[i], mats[i]);
+                    }
                 }
-            }
-            if self.plan.shadow_lights() > 0 {
-                self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
-            }
-            // (With fog the lanes take `radiance_from`, which estimates its own.)
-            if let (Some(ao), false) = (&self.plan.ambient_occlusion, self.plan.fog) {
-                let sdf = &scene.sdf;
-                occlusion = Some(crate::occlusion::span_occlusion(
-                    sdf,
-                    &points,
-                    &lit_normals,
-                    lit,
-                    ao,
-                ));
+                let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
+                if self.plan.shadow_lights() > 0 {
+                    self.packet_shadows(&points, &lit_normals, &terms, lit, &mut answers, c);
+                }
+                replayed = Some((answers, terms));
             }
         }
-        // With nothing after the direct light (no reflection or fog), a lit lane's colour is
-        // the replayed sum itself (its ambient term occluded by the packet AO): `radiance_from`
-        // would return exactly it, so it is summed here with the same counts (`packets.rs`
-        // and `part2_packets.rs` hold them equal).
-        let direct_only = replay && !self.plan.fog;
+        // The lanes whose colour is final here: the lit ones summed above, and the primary
+        // misses, which see the sky along the ray (times a throughput of one), in lanes.
+        let mut done = 0u32;
+        if direct_only {
+            let mut sky = 0u32;
+            for (i, r) in results.iter().enumerate().take(n) {
+                if r.outcome == Outcome::Miss
+                    || (r.outcome == Outcome::StepLimit && !Self::nearly_hit(r))
+                {
+                    sky |= 1 << i;
+                }
+            }
+            let lanes = match (direct, sky != 0) {
+                (Some(direct), false) => Some(direct),
+                (direct, true) => {
+                    let colour = sky_colour_x8(&scene.effects.sky, &d);
+                    Some(match direct {
+                        Some(direct) => {
+                            let lit = lane_mask(lit);
+                            Vec3x8 {
+                                x: lit.blend(direct.x, colour.x),
+                                y: lit.blend(direct.y, colour.y),
+                                z: lit.blend(direct.z, colour.z),
+                            }
+                        }
+                        None => colour,
+                    })
+                }
+                (None, false) => None,
+            };
+            if let Some(lanes) = lanes {
+                done = if direct.is_some() { lit | sky } else { sky };
+                let colours = lanes.to_lanes();
+                for i in (0..n).filter(|i| done & (1 << i) != 0) {
+                    linear[i] = colours[i];
+                    c.primary(&results[i]);
+                }
+                if direct.is_some() {
+                    let shaded = u64::from(lit.count_ones());
+                    c.procedural_shades += u64::from((procedural & lit).count_ones());
+                    let near = results.iter().take(n).filter(|r| Self::nearly_hit(r));
+                    c.near_hits += near.count() as u64;
+                    c.sdf_evals += shaded * (1 + u64::from(scene.normals.evals()));
+                    if let Some(ao) = &self.plan.ambient_occlusion {
+                        for _ in 0..shaded {
+                            ao.record(c);
+                        }
+                    }
+                }
+            }
+        }
         // With reflections, the span's reflection rays march in packets too (`reflect.rs`).
         let reflected = (!replay && self.reflections_have_packet_form())
             .then(|| self.radiance_x8(rays, active, results, normals, materials, c));
-        for i in 0..n {
+        for i in (0..n).filter(|i| done & (1 << i) == 0) {
             let r = results[i];
             let id = materials.map(|m| m[i]);
-            let procedural = id.is_some_and(|id| scene.material(id).procedural.is_some());
-            linear[i] = if direct_only && lit & (1 << i) != 0 {
-                // (A procedural lane's pattern was evaluated once above, for its terms.)
-                if procedural {
-                    c.procedural_shades += 1;
-                }
-                c.primary(&r);
-                if r.outcome != Outcome::Hit {
-                    c.near_hits += 1;
-                }
-                c.sdf_evals += 1 + u64::from(scene.normals.evals());
-                let t = &terms[i];
-                let mut sum = t.ambient;
-                if let (Some(ao), Some(occ)) = (&self.plan.ambient_occlusion, &occlusion) {
-                    ao.record(c);
-                    sum *= occ[i];
-                }
-                let lights = t.light.iter().zip(&answers[i]).take(self.plan.lights);
-                for (l, (term, vis)) in lights.enumerate() {
-                    if t.lit & (1 << l) != 0 {
-                        sum += *term * *vis;
-                    }
-                }
-                sum
-            } else if direct_only
-                && (r.outcome == Outcome::Miss
-                    || (r.outcome == Outcome::StepLimit && !Self::nearly_hit(&r)))
-            {
-                // A primary miss with nothing after the direct light: `radiance_from` returns
-                // the sky along the ray (times a throughput of one), counted the same way.
-                c.primary(&r);
-                scene.effects.sky.colour(rays[i].dir)
-            } else if let Some(linear) = &reflected {
+            linear[i] = if let Some(linear) = &reflected {
                 linear[i]
             } else {
                 let n = normals.map(|n| n[i]);
-                let vis = if replay && normals.is_some() {
-                    Vis::Replay(&answers[i], &terms[i])
-                } else {
-                    Vis::Trace
+                let vis = match &replayed {
+                    Some((answers, terms)) => Vis::Replay(&answers[i], &terms[i]),
+                    None => Vis::Trace,
                 };
                 self.radiance_from(&rays[i], Some((r, n, id)), vis, c)
             };
@@ -279,7 +292,8 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// ones) become the shading normals and `applied` holds the patterned materials. The
     /// lanes on one material take its pattern eight at once (`Procedural::surfaces_x8`, each
     /// lane's bit for bit); a lane alone on its material, or under [`textbook`], the plain
-    /// way (uncounted here: counted where its colour is summed).
+    /// way (uncounted here: counted where its colour is summed). Returns the lanes whose
+    /// material is procedural.
     fn patterned_span(
         &self,
         points: &[Vec3; LANES],
@@ -287,9 +301,10 @@ impl<S: Sdf> SceneShader<'_, S> {
         lit: u32,
         normals: &mut [Vec3; LANES],
         applied: &mut [Option<Material>; LANES],
-    ) {
+    ) -> u32 {
         let scene = self.scene;
         let mut todo = lit;
+        let mut procedural = 0u32;
         while todo != 0 {
             let i = todo.trailing_zeros() as usize;
             let id = materials[i];
@@ -301,6 +316,7 @@ impl<S: Sdf> SceneShader<'_, S> {
             let Some(pattern) = m.procedural else {
                 continue;
             };
+            procedural |= same;
             let pick = |j: usize| if same & (1 << j) != 0 { j } else { i };
             let p = std::array::from_fn(|j| points[pick(j)]);
             let n = std::array::from_fn(|j| normals[pick(j)]);
@@ -322,6 +338,7 @@ impl<S: Sdf> SceneShader<'_, S> {
                 }
             }
         }
+        procedural
     }
 
     /// The vignette factors of the span's pixels, `vignette_axis(u) · vignette_axis(v)` as
@@ -353,202 +370,5 @@ impl<S: Sdf> SceneShader<'_, S> {
         Some(std::array::from_fn(|i| {
             columns[(x0 as usize + i.min(n.max(1) - 1)).min(VIGNETTE_COLUMNS - 1)] * row
         }))
-    }
-
-    /// Whether [`Self::light_terms_x8`] can stand in for `light_terms` (Lambert, Blinn-Phong
-    /// and Cook-Torrance).
-    #[inline]
-    pub(super) fn light_terms_have_packet_form(&self) -> bool {
-        matches!(
-            self.scene.effects.shading,
-            ShadingModel::Lambert | ShadingModel::BlinnPhong | ShadingModel::Pbr
-        )
-    }
-
-    /// [`Self::light_terms_with_x8`] of plain (not procedural) materials, from their ids.
-    pub(super) fn light_terms_x8(
-        &self,
-        points: &[Vec3; LANES],
-        normals: &[Vec3; LANES],
-        views: &[Vec3; LANES],
-        ids: &[u16; LANES],
-        out: &mut [LightTerms; LANES],
-    ) {
-        let mats = ids.map(|id| self.scene.material(id));
-        self.light_terms_with_x8(points, normals, views, ids, &mats, out);
-    }
-
-    /// [`SceneShader::light_terms`] of eight surface points in SIMD lanes: the incident light,
-    /// Lambert, the Blinn-Phong half vector and Cook-Torrance ([`CookTorranceLanes`])
-    /// lane-wise, with the same operations in the same order (the highlight's `powf` per
-    /// lane), so each lane's terms equal the scalar ones bit for bit. `mats` are the lanes'
-    /// materials as `light_terms` gets them (a procedural lane's with its pattern applied),
-    /// `ids` their ids.
-    pub(super) fn light_terms_with_x8(
-        &self,
-        points: &[Vec3; LANES],
-        normals: &[Vec3; LANES],
-        views: &[Vec3; LANES],
-        ids: &[u16; LANES],
-        mats: &[&Material; LANES],
-        out: &mut [LightTerms; LANES],
-    ) {
-        let scene = self.scene;
-        let e = &scene.effects;
-        let (p, n, v) = (
-            Vec3x8::from_lanes(points),
-            Vec3x8::from_lanes(normals),
-            Vec3x8::from_lanes(views),
-        );
-        let albedos = mats.each_ref().map(|m| m.albedo);
-        let pbr = (e.shading == ShadingModel::Pbr).then(|| {
-            let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
-            CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
-        });
-        let albedo = Vec3x8::from_lanes(&albedos);
-        let specular = Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular));
-        let shiny: [bool; LANES] = std::array::from_fn(|i| {
-            e.shading == ShadingModel::BlinnPhong
-                && RenderPlan::bit(self.plan.specular, self.material_index(ids[i]))
-        });
-        let ambient = (Vec3x8::splat(e.ambient) * albedo).to_lanes();
-        for (t, &a) in out.iter_mut().zip(&ambient) {
-            *t = LightTerms {
-                ambient: a,
-                ..LightTerms::default()
-            };
-        }
-        let (zero, one) = (F8::ZERO, F8::ONE);
-        let saturate = |x: F8| x.cmp_gt(zero).blend(x.fast_min(one), zero);
-        for (l, light) in scene.lights.iter().enumerate().take(self.plan.lights) {
-            // `Light::incident`, lane-wise.
-            let (dir, distance, radiance) = match light.kind {
-                LightKind::Point { position, radius } => {
-                    let to = Vec3x8::splat(position) - p;
-                    let d = to.length();
-                    let far = d.cmp_gt(F8::splat(1e-6));
-                    let dir = Vec3x8 {
-                        x: far.blend(to.x / d, zero),
-                        y: far.blend(to.y / d, one),
-                        z: far.blend(to.z / d, zero),
-                    };
-                    let q = d / F8::splat(radius);
-                    let s = F8::splat(light.intensity) * (one / (one + q * q));
-                    let c = light.colour;
-                    let rad = Vec3x8 {
-                        x: F8::splat(c.x) * s,
-                        y: F8::splat(c.y) * s,
-                        z: F8::splat(c.z) * s,
-                    };
-                    (dir, d, rad)
-                }
-                LightKind::Directional { direction } => (
-                    Vec3x8::splat(direction),
-                    F8::splat(f32::INFINITY),
-                    Vec3x8::splat(light.colour * light.intensity),
-                ),
-            };
-            let n_dot_l = n.dot(dir);
-            let lambert = saturate(n_dot_l);
-            let diffuse = albedo * lambert;
-            let f = if let Some(pbr) = &pbr {
-                pbr.eval(dir)
-            } else if shiny.iter().any(|&s| s) {
-                // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
-                let h = half_vector_x8(v, dir);
-                let (ndh, ndl) = (saturate(n.dot(h)).to_array(), n_dot_l.to_array());
-                let mut highlight = [0.0; LANES];
-                for (i, h) in highlight.iter_mut().enumerate() {
-                    if shiny[i] && ndl[i] > 0.0 {
-                        *h = ndh[i].powf(sanitize_shininess(mats[i].shininess));
-                    }
-                }
-                let highlight = F8::from(highlight);
-                let with = diffuse + specular * highlight;
-                let mask = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
-                    if shiny[i] {
-                        f32::from_bits(u32::MAX)
-                    } else {
-                        0.0
-                    }
-                }));
-                Vec3x8 {
-                    x: mask.blend(with.x, diffuse.x),
-                    y: mask.blend(with.y, diffuse.y),
-                    z: mask.blend(with.z, diffuse.z),
-                }
-            } else {
-                diffuse
-            };
-            let reaches = n_dot_l.cmp_gt(zero) & f.max_element().cmp_gt(zero);
-            let reaches = reaches.move_mask() as u32;
-            if reaches == 0 {
-                continue;
-            }
-            let (terms, dirs, d) = (
-                (f * radiance).to_lanes(),
-                dir.to_lanes(),
-                distance.to_array(),
-            );
-            for (i, t) in out.iter_mut().enumerate() {
-                if reaches & (1 << i) != 0 {
-                    t.lit |= 1 << l;
-                    t.light[l] = terms[i];
-                    t.dir[l] = dirs[i];
-                    t.distance[l] = d[i];
-                }
-            }
-        }
-    }
-
-    /// Answer the shadow rays a span's shading asks for, one packet march per light, and
-    /// count the rays as the scalar path would.
-    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
-    pub(super) fn packet_shadows(
-        &self,
-        points: &[Vec3; LANES],
-        normals: &[Vec3; LANES],
-        terms: &[LightTerms; LANES],
-        lit: u32,
-        answers: &mut [[f32; MAX_LIGHTS]; LANES],
-        c: &mut Counters,
-    ) {
-        let scene = self.scene;
-        let layout = self.layout();
-        let steps = scene.effects.shadow_steps;
-        let rules = SoftShadowSettings::default();
-        let m = &scene.march;
-        let (p, n) = (Vec3x8::from_lanes(points), Vec3x8::from_lanes(normals));
-        for light in 0..self.plan.lights {
-            // `shadow_query` of the lanes the light reaches, in SIMD lanes.
-            let asked = (0..LANES)
-                .filter(|&i| lit & (1 << i) != 0 && terms[i].lit & (1 << light) != 0)
-                .fold(0u32, |a, i| a | 1 << i);
-            if asked == 0 || !self.plan.shadows[light].casts() {
-                continue;
-            }
-            let dir = Vec3x8::from_lanes(&std::array::from_fn(|i| terms[i].dir[light]));
-            let far = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
-                terms[i].distance[light].min(m.max_distance)
-            }));
-            let lane = ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far);
-            let sdf = &scene.sdf;
-            let rays = match self.plan.shadows[light] {
-                Shadows::None => continue,
-                Shadows::Hard => hard_shadows_lanes_x8(sdf, layout.as_ref(), &lane, m),
-                Shadows::Soft { k } => {
-                    soft_shadows_lanes_x8(sdf, &lane, k, steps, Penumbra::Classic, &rules)
-                }
-                Shadows::Improved { k } => {
-                    soft_shadows_lanes_x8(sdf, &lane, k, steps, Penumbra::Improved, &rules)
-                }
-            };
-            for (i, r) in rays.iter().enumerate() {
-                if let Some(r) = r {
-                    r.record(c);
-                    answers[i][light] = r.visibility;
-                }
-            }
-        }
     }
 }
