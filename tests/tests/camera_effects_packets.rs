@@ -227,3 +227,50 @@ fn odd_rays_in_lanes_are_shaded_as_each_ray_alone() {
     let ao = OcclusionScene::scene(Some(OcclusionScene::AO));
     assert_odd_rays_are_shaded_as_each_ray_alone(&ao, "occlusion", false);
 }
+
+/// `display_span` (the chapter's display pass, eight pixels in SIMD lanes) is `display` of
+/// each pixel bit for bit: with and without the vignette, short spans, an image wider than
+/// the vignette's column cache, and linear colours that are NaN, infinite, negative or huge.
+#[test]
+fn the_display_of_a_span_is_the_display_of_each_pixel() {
+    use sdf_core::Vec2;
+    let (nan, inf) = (f32::NAN, f32::INFINITY);
+    let odd = [nan, inf, -inf, -1.0, 0.0, -0.0, 3e38, 1e-39];
+    for vignette in [None, Some(0.6)] {
+        let mut scene = CameraEffectsScene::scene(None, None);
+        scene.effects.vignette = vignette;
+        for width in [203u32, 5000] {
+            let shader = SceneShader::new(&scene);
+            let height = 7;
+            for y in 0..height {
+                let mut x0 = 0;
+                while x0 < width {
+                    let n = LANES.min((width - x0) as usize);
+                    let linear: Vec<Vec3> = (0..n)
+                        .map(|k| {
+                            let j = (x0 as usize + k) * 3 + y as usize;
+                            let v = (j as f32 * 0.37).sin().abs() * 2.0;
+                            let mut c = Vec3::new(v, 0.5 * v, 1.0 - v);
+                            if j % 5 == 0 {
+                                c[j % 3] = odd[(j / 5) % odd.len()];
+                            }
+                            c
+                        })
+                        .collect();
+                    let mut out = [Vec3::ZERO; LANES];
+                    shader.display_span(x0, y, width, height, &linear, &mut out[..n]);
+                    for (k, c) in linear.iter().enumerate() {
+                        let x = x0 + k as u32;
+                        let uv01 = Vec2::new(
+                            (x as f32 + 0.5) / width as f32,
+                            (y as f32 + 0.5) / height as f32,
+                        );
+                        let want = shader.display(*c, uv01);
+                        assert!(same(out[k], want), "{vignette:?} {width}: ({x}, {y}) {c}");
+                    }
+                    x0 += n as u32;
+                }
+            }
+        }
+    }
+}

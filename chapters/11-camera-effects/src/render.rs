@@ -1,8 +1,8 @@
 //! The HDR frame: linear radiance per pixel (with depth of field), bloom, then display.
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
-use sdf_app::frame::pack;
+use sdf_app::frame::{pack, pack_span};
 use sdf_app::{render_scene, Counters, Frame};
 use sdf_core::bloom::BloomBuffers;
 use sdf_core::camera_effects::span_radiance;
@@ -83,9 +83,17 @@ pub fn render_effects<S: Sdf>(
         .enumerate()
         .map(|(y, (px_row, hdr_row))| {
             let mut c = Counters::default();
-            for (x, (px, linear)) in px_row.iter_mut().zip(hdr_row).enumerate() {
-                let uv01 = Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-                *px = pack(shader.display(*linear, uv01), &mut c);
+            // Eight pixels at a time: `shader.display` and `pack` of each in SIMD lanes
+            // (`display_span`, `pack_span`: bit-equal to them pixel by pixel).
+            for (k, (px, linear)) in px_row
+                .chunks_mut(LANES)
+                .zip(hdr_row.chunks(LANES))
+                .enumerate()
+            {
+                let mut shown = [Vec3::ZERO; LANES];
+                let shown = &mut shown[..linear.len()];
+                shader.display_span((k * LANES) as u32, y as u32, w, h, linear, shown);
+                pack_span(shown, px, &mut c);
             }
             c
         })

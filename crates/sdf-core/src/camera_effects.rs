@@ -25,7 +25,7 @@ use glam::{Vec2, Vec3};
 pub use lens_x8::LensSpan;
 
 use crate::camera::Camera;
-use crate::packet::LANES;
+use crate::packet::{Vec3x8, F8, LANES};
 use crate::ray::Ray;
 use crate::render::SceneShader;
 
@@ -270,44 +270,50 @@ pub fn span_radiance<S: crate::Sdf>(
     let camera = shader.camera();
     let len = out.len().min(LANES);
     let rays_per_pixel = dof.map_or(1, DepthOfField::rays_per_pixel);
-    let mut sum = [Vec3::ZERO; LANES];
     let mut total = [0u32; LANES];
     let x = |k: usize| x0 + k.min(len.max(1) - 1) as u32;
     let lens = dof.filter(|_| rays_per_pixel > 1).map(|d| {
-        let pixels = std::array::from_fn(|k| LensPixel::new(camera, d, x(k), y, width, height));
-        (d, LensSpan::new(&pixels))
+        let xs = std::array::from_fn(x);
+        (d, LensSpan::of_row(camera, d, xs, y, width, height))
     });
+    let Some((d, span)) = lens else {
+        // The pinhole ray's radiance as it is.
+        let rays = std::array::from_fn(|k| camera.ray_for_pixel(x(k), y, width, height));
+        let (linear, s) = shader.radiance_of_rays_x8(&rays, len, c);
+        put(out, steps, &linear, &s);
+        return;
+    };
+    // Each pixel's sum over its rays in the plain order, the eight pixels in SIMD lanes.
+    let mut sum = Vec3x8::splat(Vec3::ZERO);
     for i in 0..rays_per_pixel {
         // Ray `i` of the eight pixels, in SIMD lanes from the spiral's point (once for all).
-        let (linear, s) = match &lens {
-            Some((d, span)) => {
-                let lanes = span.lanes(camera, d, vogel_spiral(i, rays_per_pixel));
-                shader.radiance_of_ray_lanes_x8(&lens_x8::rays_of(lanes), Some(&lanes), len, c)
-            }
-            None => {
-                let rays = std::array::from_fn(|k| camera.ray_for_pixel(x(k), y, width, height));
-                shader.radiance_of_rays_x8(&rays, len, c)
-            }
-        };
+        let lanes = span.lanes(camera, d, vogel_spiral(i, rays_per_pixel));
+        let rays = lens_x8::rays_of(lanes);
+        let (linear, s) = shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), len, c);
+        sum = sum + Vec3x8::from_lanes(&linear);
         for k in 0..len {
-            if rays_per_pixel == 1 {
-                sum[k] = linear[k]; // the pinhole ray's radiance as it is
-            } else {
-                sum[k] += linear[k];
-            }
             total[k] += s[k];
         }
     }
-    if rays_per_pixel > 1 {
-        c.dof_samples += u64::from(rays_per_pixel - 1) * len as u64;
+    c.dof_samples += u64::from(rays_per_pixel - 1) * len as u64;
+    let n = F8::splat(rays_per_pixel as f32);
+    let mean = Vec3x8 {
+        x: sum.x / n,
+        y: sum.y / n,
+        z: sum.z / n,
+    };
+    put(out, steps, &mean.to_lanes(), &total);
+}
+
+/// The first `out.len()` (at most [`LANES`]) pixels' radiance and steps into `out` and
+/// `steps`.
+#[inline]
+fn put(out: &mut [Vec3], steps: &mut [u32], linear: &[Vec3; LANES], s: &[u32; LANES]) {
+    for (o, v) in out.iter_mut().zip(linear) {
+        *o = *v;
     }
-    for (k, (o, st)) in out.iter_mut().zip(steps.iter_mut()).enumerate().take(len) {
-        *o = if rays_per_pixel > 1 {
-            sum[k] / rays_per_pixel as f32
-        } else {
-            sum[k]
-        };
-        *st = total[k];
+    for (o, v) in steps.iter_mut().zip(s) {
+        *o = *v;
     }
 }
 

@@ -5,7 +5,7 @@
 use glam::Vec2;
 use wide::{CmpEq, CmpGt, CmpLt};
 
-use super::{DepthOfField, LensPixel};
+use super::{pixel_rotation, DepthOfField, LensPixel};
 use crate::camera::Camera;
 use crate::packet::{Vec3x8, F8, LANES};
 use crate::ray::Ray;
@@ -35,6 +35,33 @@ impl LensSpan {
             sin: F8::from(std::array::from_fn::<f32, LANES, _>(|k| {
                 pixels[k].rotation.y
             })),
+        }
+    }
+
+    /// [`Self::new`] of the pixels `xs[k]` of row `y` ([`LensPixel::new`] of each), in
+    /// SIMD lanes where it is arithmetic: the pinhole directions ([`Camera::dirs_x8`]) and
+    /// their points on the focus plane with the same operations in the same order (bit for
+    /// bit); each pixel's rotation (`sin_cos` of its hashed angle) per lane.
+    #[must_use]
+    pub fn of_row(
+        camera: &Camera,
+        dof: &DepthOfField,
+        xs: [u32; LANES],
+        y: u32,
+        width: u32,
+        height: u32,
+    ) -> LensSpan {
+        let dir = camera.dirs_x8(xs, y, width, height);
+        let origin = Vec3x8::splat(camera.eye);
+        // `pinhole.origin + pinhole.dir * (focus_distance / pinhole.dir.dot(forward))`.
+        let s = F8::splat(dof.focus_distance) / dir.dot(Vec3x8::splat(camera.forward));
+        let rotation = xs.map(|x| Vec2::from_angle(pixel_rotation(x, y)));
+        LensSpan {
+            pinhole_origin: origin,
+            pinhole_dir: dir,
+            focus: origin + dir * s,
+            cos: F8::from(rotation.map(|r| r.x)),
+            sin: F8::from(rotation.map(|r| r.y)),
         }
     }
 
@@ -111,6 +138,16 @@ mod tests {
     use super::*;
     use crate::camera_effects::vogel_spiral;
 
+    /// Every lane of every field of a span, as bits.
+    fn bits(s: &LensSpan) -> Vec<u32> {
+        let v = |v: &Vec3x8| [v.x, v.y, v.z];
+        [v(&s.pinhole_origin), v(&s.pinhole_dir), v(&s.focus), [s.cos, s.sin, s.sin]]
+            .iter()
+            .flatten()
+            .flat_map(|f| f.to_array().map(f32::to_bits))
+            .collect()
+    }
+
     #[test]
     fn eight_lens_rays_in_lanes_equal_each_pixels_ray_bit_for_bit() {
         let cam = Camera::look_at(
@@ -130,6 +167,9 @@ mod tests {
                 let pixels: [LensPixel; LANES] =
                     std::array::from_fn(|k| LensPixel::new(&cam, &dof, x0 + k as u32, y, 320, 180));
                 let span = LensSpan::new(&pixels);
+                let xs = std::array::from_fn(|k| x0 + k as u32);
+                let row = LensSpan::of_row(&cam, &dof, xs, y, 320, 180);
+                assert_eq!(bits(&row), bits(&span), "{aperture} {x0},{y}: the shared parts");
                 for i in 0..samples {
                     let spiral = vogel_spiral(i, samples);
                     let rays = span.rays(&cam, &dof, spiral);

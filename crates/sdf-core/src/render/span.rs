@@ -49,32 +49,49 @@ impl<S: Sdf> SceneShader<'_, S> {
         let mut linear = [Vec3::ZERO; LANES];
         let mut results = [MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES];
         self.radiance_into_x8(&rays, packet_of(&rays), n, &mut linear, &mut results, c);
-        let vignette = self.vignette_factors(x0, y, width, height, out.len());
-        for (i, (o, s)) in out.iter_mut().zip(steps.iter_mut()).enumerate() {
-            let linear = linear[i];
-            *o = match (vignette, scene.effects.vignette) {
-                (None, Some(_)) => {
-                    let uv01 = Vec2::new(
-                        ((x0 + i as u32) as f32 + 0.5) / width as f32,
-                        (y as f32 + 0.5) / height as f32,
-                    );
-                    self.display(linear, uv01)
-                }
-                // Encoded below, eight at once.
-                _ => linear,
-            };
-            *s = results[i].steps;
+        for (s, r) in steps.iter_mut().zip(&results) {
+            *s = r.steps;
         }
-        // `display_with` of the span in SIMD lanes (bit-equal, lane by lane); lanes past the
-        // span's end repeat its last pixel and are not written back.
-        let n = out.len();
-        if n > 0 && (vignette.is_some() || scene.effects.vignette.is_none()) {
-            let linear = Vec3x8::from_lanes(&std::array::from_fn(|i| out[i.min(n - 1)]));
-            let encoded = scene
-                .effects
-                .display_with_x8(linear, vignette.map(F8::from))
-                .to_lanes();
-            out.copy_from_slice(&encoded[..n]);
+        self.display_span(x0, y, width, height, &linear[..n], out);
+    }
+
+    /// [`Self::display`] of the pixels `x0 .. x0 + out.len()` (at most [`LANES`]) of row `y`
+    /// from their linear colours `linear` into `out`: eight at once in SIMD lanes
+    /// (`Effects::display_with_x8`, bit-equal lane by lane) with the vignette's column
+    /// factors worked out once per frame; pixel by pixel for images wider than
+    /// [`VIGNETTE_COLUMNS`] with a vignette.
+    pub fn display_span(
+        &self,
+        x0: u32,
+        y: u32,
+        width: u32,
+        height: u32,
+        linear: &[Vec3],
+        out: &mut [Vec3],
+    ) {
+        let n = out.len().min(linear.len()).min(LANES);
+        if n == 0 {
+            return;
+        }
+        let effects = &self.scene.effects;
+        let vignette = self.vignette_factors(x0, y, width, height, n);
+        if vignette.is_none() && effects.vignette.is_some() {
+            for (i, (o, &linear)) in out.iter_mut().zip(linear).enumerate() {
+                let uv01 = Vec2::new(
+                    ((x0 + i as u32) as f32 + 0.5) / width as f32,
+                    (y as f32 + 0.5) / height as f32,
+                );
+                *o = self.display(linear, uv01);
+            }
+            return;
+        }
+        // Lanes past the span's end repeat its last pixel and are not written back.
+        let lanes = Vec3x8::from_lanes(&std::array::from_fn(|i| linear[i.min(n - 1)]));
+        let encoded = effects
+            .display_with_x8(lanes, vignette.map(F8::from))
+            .to_lanes();
+        for (o, e) in out.iter_mut().zip(&encoded[..n]) {
+            *o = *e;
         }
     }
 
