@@ -25,8 +25,9 @@ pub(super) struct TermLanes<'m> {
     v: Vec3x8,
     albedo: Vec3x8,
     specular: Vec3x8,
-    /// Lane `i` has a Blinn-Phong highlight (as `light_terms` decides per material).
-    shiny: [bool; LANES],
+    /// Bit `i`: lane `i` has a Blinn-Phong highlight (as `light_terms` decides per
+    /// material).
+    shiny: u32,
     /// `shiny` as a lane mask.
     shiny_mask: F8,
     pbr: Option<CookTorranceLanes>,
@@ -192,6 +193,7 @@ impl<S: Sdf> SceneShader<'_, S> {
 
     /// The shared parts of eight points' light terms, for the lanes in `wanted` (the others'
     /// highlights are left out: their terms are not used).
+    #[inline(always)]
     fn term_lanes<'m>(
         &self,
         p: Vec3x8,
@@ -202,24 +204,41 @@ impl<S: Sdf> SceneShader<'_, S> {
         wanted: u32,
     ) -> TermLanes<'m> {
         let e = &self.scene.effects;
-        let albedos = mats.each_ref().map(|m| m.albedo);
+        let blinn_phong = e.shading == ShadingModel::BlinnPhong;
+        let specular = |i: usize| {
+            blinn_phong && RenderPlan::bit(self.plan.specular, self.material_index(ids[i]))
+        };
+        // Lanes on one material (a sphere, the floor) take its parts once, splatted.
+        let one = (1..LANES).all(|i| ids[i] == ids[0] && std::ptr::eq(mats[i], mats[0]));
+        let (albedo, spec, shiny_bits) = if one {
+            let bits = if specular(0) { wanted & 0xff } else { 0 };
+            (
+                Vec3x8::splat(mats[0].albedo),
+                Vec3x8::splat(mats[0].specular),
+                bits,
+            )
+        } else {
+            let bits = (0..LANES)
+                .filter(|&i| wanted & (1 << i) != 0 && specular(i))
+                .fold(0u32, |m, i| m | 1 << i);
+            (
+                Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].albedo)),
+                Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular)),
+                bits,
+            )
+        };
         let pbr = (e.shading == ShadingModel::Pbr).then(|| {
+            let albedos = mats.each_ref().map(|m| m.albedo);
             let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
             CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
         });
-        let shiny: [bool; LANES] = std::array::from_fn(|i| {
-            wanted & (1 << i) != 0
-                && e.shading == ShadingModel::BlinnPhong
-                && RenderPlan::bit(self.plan.specular, self.material_index(ids[i]))
-        });
-        let shiny_bits = (0..LANES).fold(0u32, |m, i| m | u32::from(shiny[i]) << i);
         TermLanes {
             p,
             n,
             v,
-            albedo: Vec3x8::from_lanes(&albedos),
-            specular: Vec3x8::from_lanes(&std::array::from_fn(|i| mats[i].specular)),
-            shiny,
+            albedo,
+            specular: spec,
+            shiny: shiny_bits,
             shiny_mask: lane_mask(shiny_bits),
             pbr,
             mats,
@@ -273,13 +292,13 @@ impl<S: Sdf> SceneShader<'_, S> {
         let diffuse = albedo * lambert;
         let f = if let Some(pbr) = &lanes.pbr {
             pbr.eval(dir)
-        } else if lanes.shiny.iter().any(|&s| s) {
+        } else if lanes.shiny != 0 {
             // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
             let h = half_vector_x8(v, dir);
             let (ndh, ndl) = (saturate(n.dot(h)).to_array(), n_dot_l.to_array());
             let mut highlight = [0.0; LANES];
             for (i, h) in highlight.iter_mut().enumerate() {
-                if lanes.shiny[i] && ndl[i] > 0.0 {
+                if lanes.shiny & (1 << i) != 0 && ndl[i] > 0.0 {
                     *h = ndh[i].powf(sanitize_shininess(lanes.mats[i].shininess));
                 }
             }

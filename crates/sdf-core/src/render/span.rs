@@ -268,8 +268,14 @@ impl<S: Sdf> SceneShader<'_, S> {
             if let Some(lanes) = lanes {
                 done = if direct.is_some() { lit | sky } else { sky };
                 let colours = lanes.to_lanes();
+                if done == (1 << LANES) - 1 {
+                    *linear = colours;
+                } else {
+                    for i in (0..n).filter(|i| done & (1 << i) != 0) {
+                        linear[i] = colours[i];
+                    }
+                }
                 for i in (0..n).filter(|i| done & (1 << i) != 0) {
-                    linear[i] = colours[i];
                     c.primary(&results[i]);
                 }
                 if direct.is_some() {
