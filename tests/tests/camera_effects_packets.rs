@@ -274,3 +274,59 @@ fn the_display_of_a_span_is_the_display_of_each_pixel() {
         }
     }
 }
+
+/// `span_radiance_with` the frame's `LensTables` is `span_radiance` bit for bit, with the
+/// same counts: tables that fit, tables made for another size or ray count (not used), and
+/// tables made and then made again for this frame.
+#[test]
+fn lens_tables_give_the_spans_their_own_spiral_and_rotations() {
+    use sdf_core::camera_effects::{span_radiance_with, LensTables};
+    for dof in settings() {
+        let scene = CameraEffectsScene::scene(dof, None);
+        let shader = SceneShader::new(&scene);
+        let dof = scene.effects.depth_of_field.as_ref();
+        let mut fits = LensTables::default();
+        fits.prepare(
+            Some(&DepthOfField {
+                samples: 3,
+                aperture: 0.2,
+                focus_distance: 2.0,
+            }),
+            W + 1,
+            H,
+        );
+        fits.prepare(dof, W, H);
+        let mut stale = LensTables::default();
+        stale.prepare(dof, W, H + 1);
+        let mut other = LensTables::default();
+        let more = dof.map(|d| DepthOfField {
+            samples: d.samples + 2,
+            ..*d
+        });
+        other.prepare(more.as_ref(), W, H);
+        let mut want_c = Counters::default();
+        let mut got_c = [Counters::default(); 3];
+        for y in (0..H).step_by(7) {
+            let mut x0 = 0;
+            while x0 < W {
+                let n = LANES.min((W - x0) as usize);
+                let (mut want, mut want_s) = ([Vec3::ZERO; LANES], [0u32; LANES]);
+                let (a, b) = (&mut want[..n], &mut want_s[..n]);
+                span_radiance(&shader, dof, x0, y, W, H, a, b, &mut want_c);
+                for (t, tables) in [&fits, &stale, &other].into_iter().enumerate() {
+                    let (mut got, mut got_s) = ([Vec3::ZERO; LANES], [0u32; LANES]);
+                    let (a, b, c) = (&mut got[..n], &mut got_s[..n], &mut got_c[t]);
+                    span_radiance_with(&shader, dof, Some(tables), x0, y, W, H, a, b, c);
+                    for k in 0..n {
+                        assert!(same(got[k], want[k]), "{dof:?} table {t}: ({x0}+{k}, {y})");
+                    }
+                    assert_eq!(got_s, want_s, "{dof:?} table {t}: steps");
+                }
+                x0 += n as u32;
+            }
+        }
+        for (t, c) in got_c.iter().enumerate() {
+            assert_eq!(*c, want_c, "{dof:?} table {t}: counters");
+        }
+    }
+}

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use sdf_app::frame::{pack, pack_span};
 use sdf_app::{render_scene, Counters, Frame};
 use sdf_core::bloom::BloomBuffers;
-use sdf_core::camera_effects::span_radiance;
+use sdf_core::camera_effects::{span_radiance_with, LensTables};
 use sdf_core::packet::LANES;
 use sdf_core::render::SceneShader;
 use sdf_core::scene::Scene;
@@ -20,6 +20,8 @@ pub struct HdrBuffers {
     pub hdr: Vec<Vec3>,
     /// The bloom's scratch images and kernel.
     pub bloom: BloomBuffers,
+    /// The lens rays' spiral points and the pixels' rotations.
+    pub lens: LensTables,
 }
 
 /// Render `scene` into `frame` with the camera effects its `effects` ask for. Without depth
@@ -43,6 +45,8 @@ pub fn render_effects<S: Sdf>(
     let rays = dof.map_or(1, |d| d.rays_per_pixel()) as f32;
     let budget = scene.march.max_steps.max(1) as f32 * rays;
     buf.hdr.resize(w as usize * h as usize, Vec3::ZERO);
+    buf.lens.prepare(dof, w, h);
+    let lens = &buf.lens;
     let mut counters = frame
         .pixels
         .par_chunks_mut(w as usize)
@@ -51,7 +55,7 @@ pub fn render_effects<S: Sdf>(
         .map(|(y, (px_row, hdr_row))| {
             let mut c = Counters::default();
             // Eight pixels at a time: each lens ray of the eight marches as one packet
-            // (`span_radiance`, equal to `pixel_radiance` pixel by pixel).
+            // (`span_radiance_with`, equal to `pixel_radiance` pixel by pixel).
             let mut steps = [0u32; LANES];
             for (k, (px, out)) in px_row
                 .chunks_mut(LANES)
@@ -60,7 +64,8 @@ pub fn render_effects<S: Sdf>(
             {
                 let x0 = (k * LANES) as u32;
                 let s = &mut steps[..out.len()];
-                span_radiance(&shader, dof, x0, y as u32, w, h, out, s, &mut c);
+                let (y, tables) = (y as u32, Some(lens));
+                span_radiance_with(&shader, dof, tables, x0, y, w, h, out, s, &mut c);
                 if heat_map {
                     for (p, &n) in px.iter_mut().zip(s.iter()) {
                         *p = pack(heat_colour(n as f32 / budget), &mut c);

@@ -267,14 +267,81 @@ pub fn span_radiance<S: crate::Sdf>(
     steps: &mut [u32],
     c: &mut crate::Counters,
 ) {
+    span_radiance_with(shader, dof, None, x0, y, width, height, out, steps, c);
+}
+
+/// What the lens rays of a frame's spans share, kept across frames: the spiral's points
+/// (`vogel_spiral(i, n)` of each ray `i`) and each pixel's rotation (`Vec2::from_angle` of
+/// its `pixel_rotation`), made again only when the ray count or the image size changes (no
+/// allocation per frame once sized).
+#[derive(Clone, Debug, Default)]
+pub struct LensTables {
+    rays: u32,
+    width: u32,
+    height: u32,
+    spiral: Vec<Vec2>,
+    rotations: Vec<Vec2>,
+}
+
+impl LensTables {
+    /// Make the tables fit `dof` (with more than one ray per pixel) at `width × height`.
+    pub fn prepare(&mut self, dof: Option<&DepthOfField>, width: u32, height: u32) {
+        let rays = dof.map_or(1, DepthOfField::rays_per_pixel);
+        if rays <= 1 {
+            return;
+        }
+        if self.rays != rays {
+            self.spiral.clear();
+            self.spiral.extend((0..rays).map(|i| vogel_spiral(i, rays)));
+            self.rays = rays;
+        }
+        if (self.width, self.height) != (width, height) {
+            self.rotations.clear();
+            let pixels = (0..height).flat_map(|y| (0..width).map(move |x| (x, y)));
+            self.rotations
+                .extend(pixels.map(|(x, y)| Vec2::from_angle(pixel_rotation(x, y))));
+            (self.width, self.height) = (width, height);
+        }
+    }
+
+    /// Whether the tables hold `rays` rays per pixel at `width × height`.
+    fn fit(&self, rays: u32, width: u32, height: u32) -> bool {
+        self.rays == rays
+            && (self.width, self.height) == (width, height)
+            && self.spiral.len() == rays as usize
+            && self.rotations.len() == width as usize * height as usize
+    }
+}
+
+/// [`span_radiance`] with the frame's [`LensTables`] (where they fit the lens and the image;
+/// otherwise the spiral points and rotations are worked out here): the same bits.
+#[allow(clippy::too_many_arguments)]
+pub fn span_radiance_with<S: crate::Sdf>(
+    shader: &SceneShader<'_, S>,
+    dof: Option<&DepthOfField>,
+    tables: Option<&LensTables>,
+    x0: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    out: &mut [Vec3],
+    steps: &mut [u32],
+    c: &mut crate::Counters,
+) {
     let camera = shader.camera();
     let len = out.len().min(LANES);
     let rays_per_pixel = dof.map_or(1, DepthOfField::rays_per_pixel);
     let mut total = [0u32; LANES];
     let x = |k: usize| x0 + k.min(len.max(1) - 1) as u32;
+    let tables = tables.filter(|t| t.fit(rays_per_pixel, width, height));
     let lens = dof.filter(|_| rays_per_pixel > 1).map(|d| {
-        let xs = std::array::from_fn(x);
-        (d, LensSpan::of_row(camera, d, xs, y, width, height))
+        let xs: [u32; LANES] = std::array::from_fn(x);
+        let row = y as usize * width as usize;
+        let rotation = xs.map(|x| {
+            let kept = tables.and_then(|t| t.rotations.get(row + x as usize).copied());
+            kept.unwrap_or_else(|| Vec2::from_angle(pixel_rotation(x, y)))
+        });
+        (d, LensSpan::of_row_turned(camera, d, xs, y, width, height, rotation))
     });
     let Some((d, span)) = lens else {
         // The pinhole ray's radiance as it is.
@@ -287,7 +354,9 @@ pub fn span_radiance<S: crate::Sdf>(
     let mut sum = Vec3x8::splat(Vec3::ZERO);
     for i in 0..rays_per_pixel {
         // Ray `i` of the eight pixels, in SIMD lanes from the spiral's point (once for all).
-        let lanes = span.lanes(camera, d, vogel_spiral(i, rays_per_pixel));
+        let kept = tables.and_then(|t| t.spiral.get(i as usize).copied());
+        let spiral = kept.unwrap_or_else(|| vogel_spiral(i, rays_per_pixel));
+        let lanes = span.lanes(camera, d, spiral);
         let rays = lens_x8::rays_of(lanes);
         let (linear, s) = shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), len, c);
         sum = sum + Vec3x8::from_lanes(&linear);

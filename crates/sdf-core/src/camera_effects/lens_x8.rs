@@ -51,11 +51,26 @@ impl LensSpan {
         width: u32,
         height: u32,
     ) -> LensSpan {
+        let rotation = xs.map(|x| Vec2::from_angle(pixel_rotation(x, y)));
+        Self::of_row_turned(camera, dof, xs, y, width, height, rotation)
+    }
+
+    /// [`Self::of_row`] with each pixel's rotation given (`Vec2::from_angle` of its
+    /// `pixel_rotation`, as [`super::LensTables`] keeps them).
+    #[must_use]
+    pub fn of_row_turned(
+        camera: &Camera,
+        dof: &DepthOfField,
+        xs: [u32; LANES],
+        y: u32,
+        width: u32,
+        height: u32,
+        rotation: [Vec2; LANES],
+    ) -> LensSpan {
         let dir = camera.dirs_x8(xs, y, width, height);
         let origin = Vec3x8::splat(camera.eye);
         // `pinhole.origin + pinhole.dir * (focus_distance / pinhole.dir.dot(forward))`.
         let s = F8::splat(dof.focus_distance) / dir.dot(Vec3x8::splat(camera.forward));
-        let rotation = xs.map(|x| Vec2::from_angle(pixel_rotation(x, y)));
         LensSpan {
             pinhole_origin: origin,
             pinhole_dir: dir,
