@@ -194,14 +194,17 @@ fn assert_odd_rays_are_shaded_as_each_ray_alone<S: sdf_core::Sdf>(
             ray
         });
         let lanes = packet_of(&rays);
-        let (fast, steps) =
-            shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), LANES, &mut cf);
+        let (fast, steps) = shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), LANES, &mut cf);
         for (i, ray) in rays.iter().enumerate() {
             let before = cp.primary_steps;
             let want = shader.radiance(ray, &mut cp);
             let marched = (cp.primary_steps - before) as u32;
             assert_eq!(steps[i], marched, "{label}: {ray:?}: the march");
-            assert!(same(fast[i], want), "{label}: {ray:?}: {} vs {want}", fast[i]);
+            assert!(
+                same(fast[i], want),
+                "{label}: {ray:?}: {} vs {want}",
+                fast[i]
+            );
             lit += usize::from(want.is_finite() && want != Vec3::ZERO);
         }
     }
@@ -211,8 +214,8 @@ fn assert_odd_rays_are_shaded_as_each_ray_alone<S: sdf_core::Sdf>(
 
 #[test]
 fn odd_rays_in_lanes_are_shaded_as_each_ray_alone() {
-    use sdf_core::scenes::{BasicObjects, MaterialsScene, OcclusionScene};
     use sdf_core::scene::{ShadingModel, Shadows};
+    use sdf_core::scenes::{BasicObjects, MaterialsScene, OcclusionScene};
     let ch11 = CameraEffectsScene::scene(None, None);
     assert_odd_rays_are_shaded_as_each_ray_alone(&ch11, "ch11", true);
     let basic = BasicObjects::scene(ShadingModel::BlinnPhong, Shadows::Hard);

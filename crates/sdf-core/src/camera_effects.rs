@@ -341,7 +341,10 @@ pub fn span_radiance_with<S: crate::Sdf>(
             let kept = tables.and_then(|t| t.rotations.get(row + x as usize).copied());
             kept.unwrap_or_else(|| Vec2::from_angle(pixel_rotation(x, y)))
         });
-        (d, LensSpan::of_row_turned(camera, d, xs, y, width, height, rotation))
+        (
+            d,
+            LensSpan::of_row_turned(camera, d, xs, y, width, height, rotation),
+        )
     });
     let Some((d, span)) = lens else {
         // The pinhole ray's radiance as it is.

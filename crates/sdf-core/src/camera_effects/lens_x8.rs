@@ -156,11 +156,16 @@ mod tests {
     /// Every lane of every field of a span, as bits.
     fn bits(s: &LensSpan) -> Vec<u32> {
         let v = |v: &Vec3x8| [v.x, v.y, v.z];
-        [v(&s.pinhole_origin), v(&s.pinhole_dir), v(&s.focus), [s.cos, s.sin, s.sin]]
-            .iter()
-            .flatten()
-            .flat_map(|f| f.to_array().map(f32::to_bits))
-            .collect()
+        [
+            v(&s.pinhole_origin),
+            v(&s.pinhole_dir),
+            v(&s.focus),
+            [s.cos, s.sin, s.sin],
+        ]
+        .iter()
+        .flatten()
+        .flat_map(|f| f.to_array().map(f32::to_bits))
+        .collect()
     }
 
     #[test]
@@ -184,7 +189,11 @@ mod tests {
                 let span = LensSpan::new(&pixels);
                 let xs = std::array::from_fn(|k| x0 + k as u32);
                 let row = LensSpan::of_row(&cam, &dof, xs, y, 320, 180);
-                assert_eq!(bits(&row), bits(&span), "{aperture} {x0},{y}: the shared parts");
+                assert_eq!(
+                    bits(&row),
+                    bits(&span),
+                    "{aperture} {x0},{y}: the shared parts"
+                );
                 for i in 0..samples {
                     let spiral = vogel_spiral(i, samples);
                     let rays = span.rays(&cam, &dof, spiral);

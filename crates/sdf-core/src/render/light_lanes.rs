@@ -181,8 +181,7 @@ impl<S: Sdf> SceneShader<'_, S> {
             if reaches == 0 {
                 continue;
             }
-            let vis = match self.shadow_lanes_x8(l, p, n, reaches, light.dir, light.distance, c)
-            {
+            let vis = match self.shadow_lanes_x8(l, p, n, reaches, light.dir, light.distance, c) {
                 Some((_, vis)) => F8::from(vis),
                 None => F8::ONE,
             };
@@ -421,15 +420,32 @@ mod tests {
         };
         let (nan, inf) = (f32::NAN, f32::INFINITY);
         let ys = [
-            0.0, -0.0, 1e-39, -1e-39, 0.3, 1.0, 1.0 + f32::EPSILON, 3e38, inf, -inf, nan, -0.7,
-            0.999_999_9, 0.25, 2.0, -2.0,
+            0.0,
+            -0.0,
+            1e-39,
+            -1e-39,
+            0.3,
+            1.0,
+            1.0 + f32::EPSILON,
+            3e38,
+            inf,
+            -inf,
+            nan,
+            -0.7,
+            0.999_999_9,
+            0.25,
+            2.0,
+            -2.0,
         ];
         for chunk in ys.chunks(LANES) {
             let dirs: [Vec3; LANES] = std::array::from_fn(|i| Vec3::new(0.1, chunk[i], nan));
             let lanes = sky_colour_x8(&sky, &Vec3x8::from_lanes(&dirs)).to_lanes();
             for (d, got) in dirs.iter().zip(lanes) {
                 let want = sky.colour(*d);
-                assert!((0..3).all(|c| same(got[c], want[c])), "{d}: {got} vs {want}");
+                assert!(
+                    (0..3).all(|c| same(got[c], want[c])),
+                    "{d}: {got} vs {want}"
+                );
             }
         }
     }
