@@ -71,6 +71,28 @@ fn mirror_room_packets_equal_the_plain_loop_bit_for_bit() {
     }
 }
 
+/// The render loop hands a row's spans two at a time (`PixelShader::shade_spans2`), and the
+/// mirror room marches both spans' camera and reflection rays two packets at once. Rows
+/// whose last pair is short (8 + 5 pixels) or whose last span is alone (6 pixels) still
+/// shade every pixel as the plain loop does.
+#[test]
+fn two_spans_at_once_equal_the_plain_loop_on_rows_with_a_short_end() {
+    let _turn = serial();
+    for (w, h) in [(157, 23), (150, 17), (7, 5)] {
+        for bounces in [1, 2] {
+            let scene = MirrorRoom::scene(2.7, bounces);
+            let shader = SceneShader::new(&scene);
+            let (plain, pc) = sdf_tests::render::render_plain(&shader, w, h);
+            let (fast, fc) = sdf_tests::render::render_packets(&shader, w, h);
+            let label = format!("{w}x{h}, {bounces} bounces");
+            assert_eq!(pc, fc, "{label}: counters");
+            assert!(fc.reflection_rays > 0, "{label}: reflections were traced");
+            let off = plain.pixels.iter().zip(&fast.pixels).filter(|(a, b)| a != b);
+            assert_eq!(off.count(), 0, "{label}: pixels differ");
+        }
+    }
+}
+
 #[test]
 fn mirror_room_packets_equal_the_plain_loop_on_a_short_step_budget() {
     let _turn = serial();

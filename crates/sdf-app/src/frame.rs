@@ -107,26 +107,37 @@ pub fn render_shader<S: PixelShader>(frame: &mut Frame, shader: &S, heat_map: bo
         .enumerate()
         .map(|(y, row)| {
             let mut c = Counters::default();
-            let mut colours = [Vec3::ZERO; LANES];
-            let mut steps = [0u32; LANES];
-            for (span, px) in row.chunks_mut(LANES).enumerate() {
+            let mut colours = [[Vec3::ZERO; LANES]; 2];
+            let mut steps = [[0u32; LANES]; 2];
+            // Two spans at a time (a shader may march them together), the last maybe alone.
+            for (pair, px) in row.chunks_mut(2 * LANES).enumerate() {
+                let x0 = (pair * 2 * LANES) as u32;
                 let n = px.len();
-                let x0 = (span * LANES) as u32;
-                shader.shade_span(
-                    x0,
-                    y as u32,
-                    w,
-                    h,
-                    &mut colours[..n],
-                    &mut steps[..n],
-                    &mut c,
-                );
-                if heat_map {
-                    for i in 0..n {
-                        px[i] = pack(heat_colour(steps[i] as f32 / budget), &mut c);
-                    }
+                let na = n.min(LANES);
+                let [ca, cb] = &mut colours;
+                let [sa, sb] = &mut steps;
+                if n > LANES {
+                    shader.shade_spans2(
+                        [x0, x0 + LANES as u32],
+                        y as u32,
+                        w,
+                        h,
+                        [&mut ca[..na], &mut cb[..n - na]],
+                        [&mut sa[..na], &mut sb[..n - na]],
+                        &mut c,
+                    );
                 } else {
-                    pack_span(&colours[..n], px, &mut c);
+                    shader.shade_span(x0, y as u32, w, h, &mut ca[..na], &mut sa[..na], &mut c);
+                }
+                for (k, px) in px.chunks_mut(LANES).enumerate() {
+                    let n = px.len();
+                    if heat_map {
+                        for i in 0..n {
+                            px[i] = pack(heat_colour(steps[k][i] as f32 / budget), &mut c);
+                        }
+                    } else {
+                        pack_span(&colours[k][..n], px, &mut c);
+                    }
                 }
             }
             c

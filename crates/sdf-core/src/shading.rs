@@ -46,6 +46,24 @@ pub trait PixelShader: Sync {
             *s = (counters.primary_steps - before) as u32;
         }
     }
+
+    /// [`PixelShader::shade_span`] of two spans of row `y` (starting at `x0[0]` and
+    /// `x0[1]`), which a shader may work on together; the same colours and counts.
+    #[allow(clippy::too_many_arguments)]
+    fn shade_spans2(
+        &self,
+        x0: [u32; 2],
+        y: u32,
+        width: u32,
+        height: u32,
+        out: [&mut [Vec3]; 2],
+        steps: [&mut [u32]; 2],
+        counters: &mut Counters,
+    ) {
+        let ([oa, ob], [sa, sb]) = (out, steps);
+        self.shade_span(x0[0], y, width, height, oa, sa, counters);
+        self.shade_span(x0[1], y, width, height, ob, sb, counters);
+    }
 }
 
 /// Rays of the pixels `x0 ..` (up to [`LANES`]) of row `y`, as a packet, with the mask of

@@ -535,4 +535,17 @@ impl<S: Sdf> PixelShader for SceneShader<'_, S> {
     ) {
         self.shade_span_packets(x0, y, width, height, out, steps, c);
     }
+
+    fn shade_spans2(
+        &self,
+        x0: [u32; 2],
+        y: u32,
+        width: u32,
+        height: u32,
+        out: [&mut [Vec3]; 2],
+        steps: [&mut [u32]; 2],
+        c: &mut Counters,
+    ) {
+        self.shade_spans2_packets(x0, y, width, height, out, steps, c);
+    }
 }

@@ -18,6 +18,8 @@ use glam::Vec3;
 
 mod pair;
 
+pub(crate) use pair::SpanHits;
+
 use super::{LightTerms, RenderPlan, SceneShader, Vis};
 use crate::accel::{march_layout_x8, textbook};
 use crate::counters::Counters;

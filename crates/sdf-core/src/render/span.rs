@@ -55,6 +55,51 @@ impl<S: Sdf> SceneShader<'_, S> {
         self.display_span(x0, y, width, height, &linear[..n], out);
     }
 
+    /// [`Self::shade_span_packets`] of two spans of row `y`: where the reflections have a
+    /// packet form, both spans' camera rays and then their reflection rays of each bounce
+    /// march two packets at once ([`Self::trace2_x8`], [`Self::radiance2_x8`]), so the two
+    /// dependent chains overlap; each lane marches as alone, so every pixel and count is the
+    /// one span by span gives (`mirror_packets.rs`). Otherwise one span after the other.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn shade_spans2_packets(
+        &self,
+        x0: [u32; 2],
+        y: u32,
+        width: u32,
+        height: u32,
+        out: [&mut [Vec3]; 2],
+        steps: [&mut [u32]; 2],
+        c: &mut Counters,
+    ) {
+        let scene = self.scene;
+        let ([oa, ob], [sa, sb]) = (out, steps);
+        if !self.reflections_have_packet_form() || oa.is_empty() || ob.is_empty() {
+            self.shade_span_packets(x0[0], y, width, height, oa, sa, c);
+            self.shade_span_packets(x0[1], y, width, height, ob, sb, c);
+            return;
+        }
+        let lens = [oa.len().min(LANES), ob.len().min(LANES)];
+        let rays = [0, 1].map(|k| span_rays(&scene.camera, x0[k], y, width, height, lens[k]).0);
+        let active = lens.map(|n| (1u32 << n) - 1);
+        let results = self.trace2_x8([(&rays[0], active[0]), (&rays[1], active[1])]);
+        let surfaces =
+            [0, 1].map(|k| self.primary_surfaces(packet_of(&rays[k]), lens[k], &results[k]));
+        let spans = [0, 1].map(|k| super::reflect::SpanHits {
+            rays: &rays[k],
+            active: active[k],
+            first: &results[k],
+            normals: surfaces[k].normals,
+            materials: surfaces[k].materials,
+        });
+        let linear = self.radiance2_x8(spans, c);
+        for ((out, steps), k) in [(oa, sa), (ob, sb)].into_iter().zip(0..) {
+            for (s, r) in steps.iter_mut().zip(&results[k]) {
+                *s = r.steps;
+            }
+            self.display_span(x0[k], y, width, height, &linear[k][..lens[k]], out);
+        }
+    }
+
     /// [`Self::display`] of the pixels `x0 .. x0 + out.len()` (at most [`LANES`]) of row `y`
     /// from their linear colours `linear` into `out`: eight at once in SIMD lanes
     /// (`Effects::display_with_x8`, bit-equal lane by lane) with the vignette's column
@@ -124,51 +169,14 @@ impl<S: Sdf> SceneShader<'_, S> {
             }
             None => *results = march_x8(&scene.sdf, o, d, active, &scene.march).results,
         }
-        // The normals of the primary hits, eight at once (bit-equal to `normal`), when the
-        // shading or a reflection needs them.
-        let wants_normal = scene.effects.shading.uses_lights() || self.plan.bounces > 0;
-        let surfaces = results
-            .iter()
-            .any(|r| r.outcome == Outcome::Hit || Self::nearly_hit(r));
-        // Where each ray stopped (`Ray::at` lane-wise), and the way back to the eye (the sign
-        // bit flipped, as `-dir` does), once for the span.
-        let at = o + d * F8::from(std::array::from_fn::<f32, LANES, _>(|i| results[i].t));
-        let flip = |v: F8| v ^ F8::splat(-0.0);
-        let back = Vec3x8 {
-            x: flip(d.x),
-            y: flip(d.y),
-            z: flip(d.z),
-        };
+        let PrimarySurfaces {
+            at,
+            back,
+            lanes: surface_lanes,
+            normals,
+            materials,
+        } = self.primary_surfaces((o, d), n, results);
         let (ends, views) = (at.to_lanes(), back.to_lanes());
-        // Where every surface lane lies on the floor far from the objects, the scene's field
-        // around it is the floor plane's, bit for bit (`Sdf::floor_alone_x8`): its normal and
-        // material come from the plane without evaluating the objects.
-        let mut surface_lanes = 0u32;
-        for (i, r) in results.iter().enumerate().take(n) {
-            if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
-                surface_lanes |= 1 << i;
-            }
-        }
-        let floor = match scene.sdf.layout().and_then(|l| l.floor) {
-            Some(h) if surfaces => {
-                let (alone, id) = scene.sdf.floor_alone_x8(at, 2.0 * DEFAULT_NORMAL_STEP);
-                (alone & surface_lanes == surface_lanes).then_some((h, id))
-            }
-            _ => None,
-        };
-        let normals = (wants_normal && surfaces).then(|| {
-            let h = DEFAULT_NORMAL_STEP;
-            match floor {
-                Some((y, _)) => normal_x8(&FloorPlane(y), at, scene.normals, h, back),
-                None => normal_x8(&scene.sdf, at, scene.normals, h, back),
-            }
-            .to_lanes()
-        });
-        // Their materials, eight at once (`Sdf::material_x8`, equal to `sample`'s).
-        let materials = surfaces.then(|| match floor {
-            Some((_, id)) => [id; LANES],
-            None => scene.sdf.material_x8(at),
-        });
         let mut lit = 0u32;
         let mut procedural = 0u32;
         // Without reflections the light terms and shadows of the whole span are worked out
@@ -209,8 +217,7 @@ impl<S: Sdf> SceneShader<'_, S> {
                     crate::occlusion::span_occlusion(&scene.sdf, &points, &lit_normals, lit, ao)
                 });
                 let lanes = (at, Vec3x8::from_lanes(&lit_normals), back);
-                direct =
-                    Some(self.direct_x8(lanes, &materials, &mats, lit, occlusion.as_ref(), c));
+                direct = Some(self.direct_x8(lanes, &materials, &mats, lit, occlusion.as_ref(), c));
             } else {
                 let mut terms = [LightTerms::default(); LANES];
                 if self.light_terms_have_packet_form() {
@@ -311,6 +318,69 @@ impl<S: Sdf> SceneShader<'_, S> {
         }
     }
 
+    /// Where the first `n` lanes' primary marches `results` stopped, the way back to the eye,
+    /// the lanes that found a surface, and there (when the shading or a reflection needs
+    /// them) the normals and materials, eight at once.
+    fn primary_surfaces(
+        &self,
+        (o, d): (Vec3x8, Vec3x8),
+        n: usize,
+        results: &[MarchResult; LANES],
+    ) -> PrimarySurfaces {
+        let scene = self.scene;
+        // The normals of the primary hits, eight at once (bit-equal to `normal`), when the
+        // shading or a reflection needs them.
+        let wants_normal = scene.effects.shading.uses_lights() || self.plan.bounces > 0;
+        let surfaces = results
+            .iter()
+            .any(|r| r.outcome == Outcome::Hit || Self::nearly_hit(r));
+        // Where each ray stopped (`Ray::at` lane-wise), and the way back to the eye (the sign
+        // bit flipped, as `-dir` does), once for the span.
+        let at = o + d * F8::from(std::array::from_fn::<f32, LANES, _>(|i| results[i].t));
+        let flip = |v: F8| v ^ F8::splat(-0.0);
+        let back = Vec3x8 {
+            x: flip(d.x),
+            y: flip(d.y),
+            z: flip(d.z),
+        };
+        // Where every surface lane lies on the floor far from the objects, the scene's field
+        // around it is the floor plane's, bit for bit (`Sdf::floor_alone_x8`): its normal and
+        // material come from the plane without evaluating the objects.
+        let mut surface_lanes = 0u32;
+        for (i, r) in results.iter().enumerate().take(n) {
+            if r.outcome == Outcome::Hit || Self::nearly_hit(r) {
+                surface_lanes |= 1 << i;
+            }
+        }
+        let floor = match scene.sdf.layout().and_then(|l| l.floor) {
+            Some(h) if surfaces => {
+                let (alone, id) = scene.sdf.floor_alone_x8(at, 2.0 * DEFAULT_NORMAL_STEP);
+                (alone & surface_lanes == surface_lanes).then_some((h, id))
+            }
+            _ => None,
+        };
+        let normals = (wants_normal && surfaces).then(|| {
+            let h = DEFAULT_NORMAL_STEP;
+            match floor {
+                Some((y, _)) => normal_x8(&FloorPlane(y), at, scene.normals, h, back),
+                None => normal_x8(&scene.sdf, at, scene.normals, h, back),
+            }
+            .to_lanes()
+        });
+        // Their materials, eight at once (`Sdf::material_x8`, equal to `sample`'s).
+        let materials = surfaces.then(|| match floor {
+            Some((_, id)) => [id; LANES],
+            None => scene.sdf.material_x8(at),
+        });
+        PrimarySurfaces {
+            at,
+            back,
+            lanes: surface_lanes,
+            normals,
+            materials,
+        }
+    }
+
     /// `patterned` of the lit lanes with a procedural material: `normals` (the geometric
     /// ones) become the shading normals and `applied` holds the patterned materials. The
     /// lanes on one material take its pattern eight at once (`Procedural::surfaces_x8`, each
@@ -394,4 +464,18 @@ impl<S: Sdf> SceneShader<'_, S> {
             columns[(x0 as usize + i.min(n.max(1) - 1)).min(VIGNETTE_COLUMNS - 1)] * row
         }))
     }
+}
+
+/// What a span's primary marches found, for the shading after them.
+struct PrimarySurfaces {
+    /// Where each ray stopped (`Ray::at` lane-wise).
+    at: Vec3x8,
+    /// The way back to the eye (`-dir`, the sign bit flipped).
+    back: Vec3x8,
+    /// The lanes that hit a surface or nearly did.
+    lanes: u32,
+    /// The normals at those hits, where the shading or a reflection needs them.
+    normals: Option<[Vec3; LANES]>,
+    /// The materials there.
+    materials: Option<[u16; LANES]>,
 }

@@ -6,11 +6,6 @@
 //! chains overlap. Everything else is [`SceneShader::radiance_x8`]'s own code, span by span,
 //! and each lane's march is the one it would have alone, so both spans' pixels and counters
 //! equal two calls of `radiance_x8` bit for bit (tested below).
-//!
-//! Nothing calls it yet outside the tests: the renderer hands one span at a time, and the hook
-//! that would hand two (`render/span.rs`) belongs to another session (docs/performance.md,
-//! step 44a).
-#![allow(dead_code)]
 
 use glam::Vec3;
 use wide::CmpLt;
