@@ -4,21 +4,24 @@
 use wide::{f32x8, CmpGe, CmpGt, CmpLt};
 
 use super::{LocalBounds, TileCell};
+use crate::terrain::packet::lane_mask;
 
 impl LocalBounds {
     /// [`LocalBounds::locate`] and [`LocalBounds::refine_in`] of eight points in lanes (`d`,
-    /// `height`: each lane's bound and `h(p)` where `full`), lane `i` equal to the scalar
-    /// forms of point `i`: the tile arithmetic in lanes, only the tiles' loads one by one.
-    /// Lanes outside `active`, or outside the grid, keep `d` and have no cell.
+    /// `height`: each lane's bound and `h(p)` where `full`, bit `i` for lane `i`), lane `i`
+    /// equal to the scalar forms of point `i`: the tile arithmetic in lanes, only the tiles'
+    /// loads one by one. Lanes outside `active`, or outside the grid, keep `d` and have no
+    /// cell. Also each lane's own tile's height bound (what the walk reads first; infinite
+    /// without a cell).
     #[must_use]
     pub(crate) fn refine_x8(
         &self,
         (x, y, z): (f32x8, f32x8, f32x8),
-        d: &[f32; 8],
-        full: &[bool; 8],
-        height: &[f32; 8],
+        d: f32x8,
+        full: u8,
+        height: f32x8,
         active: u8,
-    ) -> ([f32; 8], [Option<TileCell>; 8]) {
+    ) -> (f32x8, [Option<TileCell>; 8], f32x8) {
         let fx = (x - f32x8::splat(self.x0)) * f32x8::splat(self.inv_tile);
         let fz = (z - f32x8::splat(self.z0)) * f32x8::splat(self.inv_tile);
         let (nx, nz) = (self.nx as f32, self.nz as f32);
@@ -28,9 +31,9 @@ impl LocalBounds {
             & fx.cmp_lt(f32x8::splat(nx))
             & fz.cmp_lt(f32x8::splat(nz));
         let inside = inside.move_mask() as u8 & active;
-        let mut out = (*d, [None; 8]);
+        let mut cells = [None; 8];
         if inside == 0 {
-            return out;
+            return (d, cells, f32x8::splat(f32::INFINITY));
         }
         // The truncations of the scalar `as usize` (the lanes are non-negative), clamped.
         let ixf = fx
@@ -50,9 +53,7 @@ impl LocalBounds {
                 .fast_max(f32x8::ZERO))
             * f32x8::splat(self.tile);
         let (ixs, izs, edges) = (ixf.to_array(), izf.to_array(), edge.to_array());
-        let (mut tops, mut inv) = ([f32::INFINITY; 8], [0.0_f32; 8]);
-        // Lanes with a full height (for the slope bound), all ones.
-        let mut slope_lanes = [0.0_f32; 8];
+        let (mut tops, mut inv, mut own) = ([f32::INFINITY; 8], [0.0_f32; 8], [f32::INFINITY; 8]);
         for i in 0..8 {
             if inside & (1 << i) != 0 {
                 let cell = TileCell {
@@ -60,34 +61,26 @@ impl LocalBounds {
                     iz: izs[i] as usize,
                     edge: edges[i],
                 };
-                let tile = self.tiles[cell.iz * self.nx + cell.ix];
-                (tops[i], inv[i]) = (tile.top, tile.inv_slope);
-                if full[i] {
-                    slope_lanes[i] = f32::from_bits(u32::MAX);
-                }
-                out.1[i] = Some(cell);
+                let at = cell.iz * self.nx + cell.ix;
+                let tile = self.tiles[at];
+                (tops[i], inv[i], own[i]) = (tile.top, tile.inv_slope, self.tops[at]);
+                cells[i] = Some(cell);
             }
         }
-        let dv = f32x8::from(*d);
         let top = f32x8::from(tops);
-        let h = f32x8::from(*height);
         // Where the lanes compare true nothing is NaN, so the fast min and max are the
         // scalar ones.
         let over_top = y.cmp_gt(top);
-        let mut best = over_top.blend(dv.fast_max((y - top).fast_min(edge)), dv);
-        let over_ground = y.cmp_gt(h) & f32x8::from(slope_lanes);
+        let mut best = over_top.blend(d.fast_max((y - top).fast_min(edge)), d);
+        // Lanes with a full height (for the slope bound).
+        let over_ground = y.cmp_gt(height) & lane_mask(full & inside);
         best = over_ground.blend(
-            best.fast_max(((y - h) * f32x8::from(inv)).fast_min(edge)),
+            best.fast_max(((y - height) * f32x8::from(inv)).fast_min(edge)),
             best,
         );
-        // A NaN bound stays NaN.
-        let best = dv.is_nan().blend(dv, best).to_array();
-        for (i, (d, b)) in out.0.iter_mut().zip(best).enumerate() {
-            if inside & (1 << i) != 0 {
-                *d = b;
-            }
-        }
-        out
+        // A NaN bound stays NaN; lanes without a cell keep theirs.
+        let best = (d.is_nan() | !lane_mask(inside)).blend(d, best);
+        (best, cells, f32x8::from(own))
     }
 }
 
@@ -145,7 +138,18 @@ mod tests {
             }
             let lanes = |f: fn(&Vec3) -> f32| f32x8::from(p.each_ref().map(f));
             let xyz = (lanes(|q| q.x), lanes(|q| q.y), lanes(|q| q.z));
-            let (got, cells) = g.refine_x8(xyz, &bound, &full, &height, active);
+            let mut full_bits = 0_u8;
+            for (i, f) in full.iter().enumerate() {
+                full_bits |= u8::from(*f) << i;
+            }
+            let (got, cells, own) = g.refine_x8(
+                xyz,
+                f32x8::from(bound),
+                full_bits,
+                f32x8::from(height),
+                active,
+            );
+            let (got, own) = (got.to_array(), own.to_array());
             for i in 0..8 {
                 if active & (1 << i) == 0 {
                     assert_eq!(cells[i], None);
@@ -160,6 +164,8 @@ mod tests {
                     got[i]
                 );
                 assert_eq!(cells[i], g.locate(p[i].x, p[i].z), "{}", p[i]);
+                let own_top = cells[i].map_or(f32::INFINITY, |_| g.top_at(p[i].x, p[i].z));
+                assert_eq!(own[i].to_bits(), own_top.to_bits(), "{}", p[i]);
                 raised += usize::from(got[i] > bound[i]);
                 outside += usize::from(cells[i].is_none());
             }

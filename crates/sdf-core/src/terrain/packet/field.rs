@@ -25,7 +25,7 @@ fn floor_x8(x: f32x8) -> (f32x8, i32x8) {
 
 /// All ones in the lanes of `active` (bit `i` for lane `i`), zero elsewhere.
 #[inline(always)]
-pub(super) fn lane_mask(active: u8) -> f32x8 {
+pub(crate) fn lane_mask(active: u8) -> f32x8 {
     let bits = i32x8::splat(i32::from(active)) & i32x8::from([1, 2, 4, 8, 16, 32, 64, 128]);
     bytemuck::cast(bits.cmp_eq(i32x8::from([1, 2, 4, 8, 16, 32, 64, 128])))
 }
@@ -138,18 +138,29 @@ impl FbmTerrain {
         let x = f32x8::from(p.map(|q| q.x));
         let y = f32x8::from(p.map(|q| q.y));
         let z = f32x8::from(p.map(|q| q.z));
-        self.distance_bound_lanes(x, y, z, active)
+        let b = self.distance_bound_lanes(x, y, z, active);
+        BoundX8 {
+            bound: b.bound.to_array(),
+            full: std::array::from_fn(|i| b.full & (1 << i) != 0),
+            height: b.height.to_array(),
+        }
     }
 
     /// [`FbmTerrain::distance_bound_x8`] of points already in lanes (what the march keeps):
     /// the lanes outside `active` may hold anything, even NaN; they count as settled from
     /// the start, so they never hold the octave loop up, and their entries are 0.
     #[must_use]
-    pub(crate) fn distance_bound_lanes(&self, x: f32x8, y: f32x8, z: f32x8, active: u8) -> BoundX8 {
-        let mut out = BoundX8 {
-            bound: [0.0; TERRAIN_LANES],
-            full: [false; TERRAIN_LANES],
-            height: [0.0; TERRAIN_LANES],
+    pub(crate) fn distance_bound_lanes(
+        &self,
+        x: f32x8,
+        y: f32x8,
+        z: f32x8,
+        active: u8,
+    ) -> BoundLanes {
+        let mut out = BoundLanes {
+            bound: f32x8::ZERO,
+            full: 0,
+            height: f32x8::ZERO,
         };
         if active == 0 {
             return out;
@@ -163,11 +174,13 @@ impl FbmTerrain {
             & y.abs().cmp_lt(f32x8::splat(f32::INFINITY));
         if (inside.move_mask() as u8) & active != active {
             let (xs, ys, zs) = (x.to_array(), y.to_array(), z.to_array());
+            let mut bound = [0.0; TERRAIN_LANES];
             for i in 0..TERRAIN_LANES {
                 if active & (1 << i) != 0 {
-                    out.bound[i] = self.distance_bound(Vec3::new(xs[i], ys[i], zs[i]));
+                    bound[i] = self.distance_bound(Vec3::new(xs[i], ys[i], zs[i]));
                 }
             }
+            out.bound = f32x8::from(bound);
             return out;
         }
         let base = self.base();
@@ -195,16 +208,23 @@ impl FbmTerrain {
             }
             walk.advance();
         }
-        let mask = done.move_mask();
         let lanes = lane_mask(active);
-        let height = f32x8::splat(base) + h;
-        out.bound = (lanes & best).to_array();
-        out.height = (lanes & height).to_array();
-        for i in 0..TERRAIN_LANES {
-            out.full[i] = mask & (1 << i) == 0;
-        }
+        out.bound = lanes & best;
+        out.height = lanes & (f32x8::splat(base) + h);
+        out.full = !(done.move_mask() as u8);
         out
     }
+}
+
+/// [`BoundX8`] in lanes, as the march keeps it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BoundLanes {
+    /// The octave-prefix bound of each lane.
+    pub(crate) bound: f32x8,
+    /// Lanes that summed every octave (bit `i` for lane `i`): their `height` is the full one.
+    pub(crate) full: u8,
+    /// `base + Σ octaves`.
+    pub(crate) height: f32x8,
 }
 
 impl FbmTerrain {
