@@ -7,15 +7,17 @@
 //! belong to another terrain, and takes far fewer steps with its own; its frames are held to
 //! the plain frames by `terrain_packets.rs`'s
 //! `relaxed_frames_are_the_plain_frames_within_the_golden_tolerance` (the chapter's scene
-//! carries the bounds).
+//! carries the bounds), and each of its lanes to the one-ray [`march_local_relaxed`] bit for
+//! bit.
 
 use glam::{Vec2, Vec3};
+use sdf_core::march::MarchSettings;
 use sdf_core::march::Outcome;
 use sdf_core::ray::Ray;
 use sdf_core::scenes::TerrainScene;
 use sdf_core::terrain::{
-    march_bounded_relaxed_x8, march_local_relaxed_x8, FbmTerrain, HeightField, LocalBounds,
-    Terrain, TerrainShader, TileRay, TERRAIN_LANES,
+    march_bounded_relaxed_x8, march_local_relaxed, march_local_relaxed_x8, FbmTerrain, HeightField,
+    LocalBounds, Terrain, TerrainShader, TileRay, TERRAIN_LANES,
 };
 
 fn lcg(s: &mut u64) -> f32 {
@@ -229,4 +231,91 @@ fn the_local_march_takes_fewer_steps_and_ignores_another_terrains_bounds() {
         local_steps * 10 < plain_steps * 6,
         "{local_steps} vs {plain_steps}"
     );
+}
+
+/// Lane `i` of [`march_local_relaxed_x8`] is [`march_local_relaxed`] of ray `i` bit for bit:
+/// the chapter's rays at four times, with the terrain's bounds, another terrain's and none,
+/// relaxed and not, short limits of distance and steps, idle lanes, and rays that start under
+/// the ground, outside the grid, above everything, or move along an axis.
+#[test]
+fn each_lane_of_the_local_march_is_the_one_ray_march() {
+    let (w, h) = (96, 54);
+    let other = {
+        let o = TerrainScene::fbm(6);
+        let (x0, z0, tile, nx, nz) = TerrainScene::LOCAL_REGION;
+        LocalBounds::new(&o, x0, z0, tile, nx, nz).unwrap()
+    };
+    let mut s = 5u64;
+    let (mut outcomes, mut walked) = ([0usize; 5], 0usize);
+    for time in [0.0, 2.0, 7.0, 20.0] {
+        let scene = TerrainScene::scene(time, TerrainScene::with_octaves(7));
+        let Terrain::Fbm(f) = &scene.sdf.terrain else {
+            panic!("the chapter's default terrain is an fbm");
+        };
+        let own = scene.sdf.local_bounds.as_deref();
+        let mut rays: Vec<Ray> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| scene.camera.ray_for_pixel(x, y, w, h))
+            .collect();
+        let eye = scene.camera.ray_for_pixel(0, 0, w, h).origin;
+        for (o, d) in [
+            (Vec3::new(3.0, -30.0, 5.0), Vec3::Z),
+            (Vec3::new(-500.0, 10.0, 20.0), Vec3::new(1.0, -0.05, 0.0)),
+            (eye, Vec3::new(0.0, -0.2, 1.0)),
+            (eye, Vec3::new(0.3, -0.1, 0.0)),
+            (eye + Vec3::Y * 200.0, Vec3::new(0.2, -1.0, 0.7)),
+            (eye, Vec3::Y),
+            (eye, -Vec3::Y),
+            (Vec3::new(10.0, 50.0, 300.0), Vec3::new(-0.1, -0.3, -1.0)),
+        ] {
+            rays.push(Ray::new(o, d).unwrap());
+        }
+        for (k, chunk) in rays.chunks(TERRAIN_LANES).enumerate() {
+            let mut r8 = [chunk[0]; TERRAIN_LANES];
+            r8[..chunk.len()].copy_from_slice(chunk);
+            let mut far = [scene.march.max_distance; TERRAIN_LANES];
+            if k % 3 == 0 {
+                for m in &mut far {
+                    *m = 2.0 + lcg(&mut s) * 60.0;
+                }
+            }
+            let mut settings: MarchSettings = scene.march;
+            if k % 7 == 0 {
+                settings.max_steps = 1 + (lcg(&mut s) * 20.0) as u32;
+            }
+            let active = if k % 4 == 1 { 0b1011_0110 } else { 0xff };
+            for (bounds, omega) in [
+                (own, TerrainShader::RELAXATION),
+                (own, 1.0),
+                (Some(&other), TerrainShader::RELAXATION),
+                (None, TerrainShader::RELAXATION),
+            ] {
+                let got = march_local_relaxed_x8(f, bounds, &r8, &far, &settings, omega, active);
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) == 0 {
+                        assert_eq!((got[i].outcome, got[i].steps), (Outcome::Miss, 0));
+                        continue;
+                    }
+                    let want = march_local_relaxed(f, bounds, &r8[i], far[i], &settings, omega);
+                    assert_eq!(got[i], want, "t = {time}, span {k} lane {i}");
+                    assert_eq!(
+                        (got[i].t.to_bits(), got[i].distance.to_bits()),
+                        (want.t.to_bits(), want.distance.to_bits()),
+                        "t = {time}, span {k} lane {i}"
+                    );
+                    outcomes[want.outcome as usize] += 1;
+                    walked += usize::from(bounds.is_some_and(|g| {
+                        let p = r8[i].at(0.0);
+                        p.y > g.top_at(p.x, p.z)
+                    }));
+                }
+            }
+        }
+    }
+    eprintln!("outcomes {outcomes:?}, {walked} starts above their tile");
+    assert!(outcomes[Outcome::Hit as usize] > 10_000, "{outcomes:?}");
+    assert!(outcomes[Outcome::Miss as usize] > 5_000, "{outcomes:?}");
+    assert!(outcomes[Outcome::StepLimit as usize] > 100, "{outcomes:?}");
+    assert!(outcomes[Outcome::Inside as usize] > 10, "{outcomes:?}");
+    assert!(walked > 1_000, "{walked}");
 }

@@ -118,6 +118,17 @@ impl HeightField for FbmTerrain {
     /// `(y − h) / sqrt(1 + L²)`.
     #[inline]
     fn distance_bound(&self, p: Vec3) -> f32 {
+        self.distance_bound_and_height(p).0
+    }
+}
+
+impl FbmTerrain {
+    /// [`HeightField::distance_bound`] and, where it summed every octave, the full height
+    /// `h(p.x, p.z)` it found on the way (what the march's hit test and the local bounds'
+    /// slope bound reuse).
+    #[inline]
+    #[must_use]
+    pub fn distance_bound_and_height(&self, p: Vec3) -> (f32, Option<f32>) {
         let y = p.y - self.base;
         let mut best = y - self.max_abs;
         let mut q = Vec2::new(p.x, p.z) * self.fbm.frequency;
@@ -131,11 +142,11 @@ impl HeightField for FbmTerrain {
             best = best.max((gap - self.tail[k]) * self.inv_slope[k]);
             if k + 1 < n && (gap + self.tail[k]) * self.inv_slope[k + 1] <= best {
                 // No later octave can give a larger bound.
-                return best;
+                return (best, None);
             }
             a *= self.fbm.gain;
             q = step * q;
         }
-        best
+        (best, Some(self.base + h))
     }
 }

@@ -42,8 +42,11 @@ use crate::noise::{hash2, NOISE_GRADIENT_BOUND};
 use super::{FbmTerrain, HeightField};
 
 mod lanes;
+mod march;
 mod walk;
 
+pub use march::march_local_relaxed;
+pub(crate) use march::RELAX_COOLDOWN;
 pub use walk::TileRay;
 
 /// Most lattice cells an octave's box may cross before the octave takes its global bounds.

@@ -29,7 +29,9 @@ mod shader;
 mod texture;
 
 pub use fbm::FbmTerrain;
-pub use local::{LocalBounds, TileCell, TileRay, CELL_LIMIT, HEIGHT_MARGIN, SKIP_TILES};
+pub use local::{
+    march_local_relaxed, LocalBounds, TileCell, TileRay, CELL_LIMIT, HEIGHT_MARGIN, SKIP_TILES,
+};
 pub use march::{march_terrain, TerrainMarch};
 pub use packet::{
     march_bisection_x8, march_bounded_relaxed_x8, march_bounded_x8, march_local_relaxed_x8,

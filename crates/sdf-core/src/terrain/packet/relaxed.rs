@@ -1,13 +1,16 @@
 //! The terrain's over-relaxed march with local bounds for eight rays, its state in lanes: the
 //! overlap, hit and miss tests and the relaxation's bookkeeping are lane-wise arithmetic in
-//! the scalar loop's order; only the tile walk ([`LocalBounds::clear_ahead_in`]) goes lane by
-//! lane.
+//! the order of [`march_local_relaxed`](super::super::march_local_relaxed) (the one-ray
+//! definition each lane equals bit for bit); only the tile walk
+//! ([`LocalBounds::clear_ahead_in`]) goes lane by lane, and only where the ray is above its own
+//! tile's bound.
 
 use wide::{f32x8, i32x8, CmpEq, CmpGe, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
 
+use super::super::local::RELAX_COOLDOWN;
 use super::super::{FbmTerrain, HeightField, LocalBounds, TileRay};
 use super::field::lane_mask;
 use super::TERRAIN_LANES;
@@ -54,10 +57,13 @@ impl Finished {
     }
 }
 
-/// [`march_bounded_relaxed_x8`](super::march_bounded_relaxed_x8) with each step's bound raised
-/// by the terrain's [`LocalBounds`] ([`LocalBounds::refine`]), and each step at least the
-/// segment the ray is known to run above the tiles ([`LocalBounds::clear_ahead`], not
-/// relaxed). `None`, or bounds of another terrain, is `march_bounded_relaxed_x8` bit for bit.
+/// [`march_local_relaxed`](super::super::march_local_relaxed) of eight rays (lane `i` up to
+/// `max_distance[i]`), lane `i` equal to it bit for bit; lanes outside `active` return a
+/// zero-step miss. That is [`march_bounded_relaxed_x8`](super::march_bounded_relaxed_x8) with
+/// each step's bound raised by the terrain's [`LocalBounds`] ([`LocalBounds::refine`]), and
+/// each step at least the segment the ray is known to run above the tiles
+/// ([`LocalBounds::clear_ahead`], not relaxed). `None`, or bounds of another terrain, is
+/// `march_bounded_relaxed_x8` bit for bit.
 /// The raised bound never exceeds `y − h`, so the same hit test and the same overlap test
 /// hold; the steps are other ones (not bit-equal: `tests/tests/terrain_packets.rs` holds the
 /// frames to the plain ones, `tests/tests/terrain_local.rs` the bounds to the terrain).
@@ -139,7 +145,8 @@ pub fn march_local_relaxed_x8(
             zero
         };
         omega = back.blend(one, omega);
-        cool = bytemuck::cast::<f32x8, i32x8>(back).blend(i32x8::splat(RELAX_COOLDOWN), cool);
+        cool =
+            bytemuck::cast::<f32x8, i32x8>(back).blend(i32x8::splat(RELAX_COOLDOWN as i32), cool);
         t = back.blend(t_prev + safe_prev, t);
         let mut go = running_ok & !back;
         last = go.blend(d, last);
@@ -157,7 +164,13 @@ pub fn march_local_relaxed_x8(
             let gap = y - height;
             evals += count(near);
             let bad = near & gap.is_nan();
-            done.stop(bad.move_mask() as u8, Outcome::Invalid, (t, last), evals, step);
+            done.stop(
+                bad.move_mask() as u8,
+                Outcome::Invalid,
+                (t, last),
+                evals,
+                step,
+            );
             let near = near & !bad;
             last = near.blend(gap, last);
             let inside = if step == 1 {
@@ -217,7 +230,13 @@ pub fn march_local_relaxed_x8(
         let miss = go & !next.cmp_le(t_max);
         // A miss ends at `next` where it is finite, else at the far limit.
         let miss_t = (next.is_finite()).blend(next, t_max);
-        done.stop(miss.move_mask() as u8, Outcome::Miss, (miss_t, last), evals, step);
+        done.stop(
+            miss.move_mask() as u8,
+            Outcome::Miss,
+            (miss_t, last),
+            evals,
+            step,
+        );
         let go = go & !miss;
         let stuck = go & next.cmp_eq(t);
         done.stop(
@@ -242,7 +261,3 @@ pub fn march_local_relaxed_x8(
     );
     done.out
 }
-
-/// Safe steps a lane of [`march_local_relaxed_x8`] takes after a failed overlap test before
-/// it relaxes again (1 took 5 % fewer steps than never relaxing again, 0 and 3 about 2 %).
-const RELAX_COOLDOWN: i32 = 1;
