@@ -258,6 +258,34 @@ impl<'a> TerrainShader<'a> {
         }
     }
 
+    /// The terrain's shading gradients at eight points (lanes outside `active` give zero): in
+    /// packet lanes over an fbm with the fast paths on, else point by point. Equal lane by
+    /// lane, bit for bit.
+    fn gradients_x8(&self, points: &[Vec3; TERRAIN_LANES], active: u8) -> [Vec2; TERRAIN_LANES] {
+        let terrain = &self.scene.sdf.terrain;
+        let mut out = [Vec2::ZERO; TERRAIN_LANES];
+        match terrain {
+            Terrain::Fbm(fbm) if !crate::accel::textbook() && active != 0 => {
+                let lanes = |f: fn(&Vec3) -> f32| wide::f32x8::from(points.each_ref().map(f));
+                let (gx, gz) = fbm.gradient_lanes(lanes(|p| p.x), lanes(|p| p.z), active);
+                let (gx, gz) = (gx.to_array(), gz.to_array());
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        out[i] = Vec2::new(gx[i], gz[i]);
+                    }
+                }
+            }
+            _ => {
+                for i in 0..TERRAIN_LANES {
+                    if active & (1 << i) != 0 {
+                        out[i] = terrain.shading_gradient(points[i].x, points[i].z);
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// The lake's reflection marches of eight rays (lanes outside `active` give a zero-step
     /// miss): [`march_bisection_x8`] over an fbm with the fast paths on, else ray by ray.
     /// Equal to [`TerrainShader::water`]'s march lane by lane, bit for bit.
@@ -337,7 +365,15 @@ impl<'a> TerrainShader<'a> {
 
     /// The ground's normal at `p`, and where its shadow ray starts if it needs one.
     fn ground_point(&self, p: Vec3, shadows: bool) -> GroundPoint {
-        let g = self.scene.sdf.terrain.shading_gradient(p.x, p.z);
+        self.ground_point_from(
+            p,
+            self.scene.sdf.terrain.shading_gradient(p.x, p.z),
+            shadows,
+        )
+    }
+
+    /// [`TerrainShader::ground_point`] with the terrain's shading gradient `g` at `p` known.
+    fn ground_point_from(&self, p: Vec3, g: Vec2, shadows: bool) -> GroundPoint {
         let n = height_normal(g);
         let (sun, _, mode) = self.sun();
         let ndl = n.dot(sun).max(0.0);
@@ -542,6 +578,8 @@ impl PixelShader for TerrainShader<'_> {
         let mut lake: [Option<Vec3>; TERRAIN_LANES] = [None; TERRAIN_LANES];
         let mut reflections = rays;
         let mut reflecting = 0_u8;
+        // The ground's hit points, whose normals are found together.
+        let (mut points, mut on_ground) = ([Vec3::ZERO; TERRAIN_LANES], 0_u8);
         for i in 0..n {
             let (r, water) = traced[i];
             counters.primary(&r);
@@ -563,9 +601,19 @@ impl PixelShader for TerrainShader<'_> {
                 reflecting |= 1 << i;
             } else {
                 counters.sdf_evals += 1;
-                ground[i] = Some((p, self.ground_point(p, true)));
+                points[i] = p;
+                on_ground |= 1 << i;
             }
             fogged[i] = true;
+        }
+        let gradients = self.gradients_x8(&points, on_ground);
+        for i in 0..n {
+            if on_ground & (1 << i) != 0 {
+                ground[i] = Some((
+                    points[i],
+                    self.ground_point_from(points[i], gradients[i], true),
+                ));
+            }
         }
         let mut origins = [Vec3::ZERO; TERRAIN_LANES];
         let mut casting = 0_u8;

@@ -13,6 +13,7 @@ impl LocalBounds {
     /// loads one by one. Lanes outside `active`, or outside the grid, keep `d` and have no
     /// cell. Also each lane's own tile's height bound (what the walk reads first; infinite
     /// without a cell).
+    #[inline]
     #[must_use]
     pub(crate) fn refine_x8(
         &self,

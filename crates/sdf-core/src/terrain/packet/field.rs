@@ -2,7 +2,7 @@
 //! bound, each lane bit for bit the scalar one (see the parent module).
 
 use glam::Vec3;
-use wide::{f32x8, i32x8, CmpEq, CmpLe, CmpLt};
+use wide::{f32x8, i32x8, u32x8, CmpEq, CmpLe, CmpLt};
 
 use crate::packet::floor_small_x8;
 
@@ -30,21 +30,24 @@ pub(crate) fn lane_mask(active: u8) -> f32x8 {
     bytemuck::cast(bits.cmp_eq(i32x8::from([1, 2, 4, 8, 16, 32, 64, 128])))
 }
 
-/// The hash's finishing rounds (`hash2` after the two multiplied coordinates are xored).
+/// The hash's finishing rounds (`hash2` after the two multiplied coordinates are xored), in
+/// unsigned lanes so the shifts are the scalar logical ones (one instruction each).
 #[inline(always)]
 fn finish(h: i32x8) -> f32x8 {
-    // Logical shifts of the u32 as arithmetic shifts of the i32, masked.
-    let mut h = h ^ ((h >> 15_i32) & i32x8::splat(0x1_ffff));
-    h *= i32x8::splat(0x2c1b_3c6d_u32 as i32);
-    h ^= (h >> 12_i32) & i32x8::splat(0xf_ffff);
-    let top: i32x8 = (h >> 8_i32) & i32x8::splat(0xff_ffff);
+    let mut h: u32x8 = bytemuck::cast(h);
+    h ^= h >> 15_u32;
+    h = h * u32x8::splat(0x2c1b_3c6d);
+    h ^= h >> 12_u32;
+    // Below 2^24: the same value as a signed integer.
+    let top: i32x8 = bytemuck::cast(h >> 8_u32);
     top.round_float() * f32x8::splat(2.0 / 16_777_216.0) - f32x8::ONE
 }
 
-/// [`value_noise_value`](crate::noise::value_noise_value) in eight lanes, bit for bit (for
+/// The hashed corners `(a, b, c, d)` of the lattice cells of eight points and the points'
+/// places `(fx, fz)` in them, as [`value_noise`](crate::noise::value_noise) finds them (for
 /// `|q| < 2²²`).
 #[inline(always)]
-fn value_noise_value_x8(qx: f32x8, qz: f32x8) -> f32x8 {
+fn cell_corners(qx: f32x8, qz: f32x8) -> ([f32x8; 4], f32x8, f32x8) {
     let (fx0, ix) = floor_x8(qx);
     let (fz0, iz) = floor_x8(qz);
     let fx = qx - fx0;
@@ -57,16 +60,42 @@ fn value_noise_value_x8(qx: f32x8, qz: f32x8) -> f32x8 {
     let x1 = x0 + m1;
     let z0 = iz * m2;
     let z1 = z0 + m2;
-    let a = finish(x0 ^ z0);
-    let b = finish(x1 ^ z0);
-    let c = finish(x0 ^ z1);
-    let d = finish(x1 ^ z1);
-    let fade = |f: f32x8| {
-        f * f * f * (f * (f * f32x8::splat(6.0) - f32x8::splat(15.0)) + f32x8::splat(10.0))
-    };
-    let ux = fade(fx);
-    let uy = fade(fz);
+    let corners = [
+        finish(x0 ^ z0),
+        finish(x1 ^ z0),
+        finish(x0 ^ z1),
+        finish(x1 ^ z1),
+    ];
+    (corners, fx, fz)
+}
+
+/// The quintic fade lane-wise ([`fade`](crate::noise::fade)'s value).
+#[inline(always)]
+fn fade_x8(f: f32x8) -> f32x8 {
+    f * f * f * (f * (f * f32x8::splat(6.0) - f32x8::splat(15.0)) + f32x8::splat(10.0))
+}
+
+/// [`value_noise_value`](crate::noise::value_noise_value) in eight lanes, bit for bit (for
+/// `|q| < 2²²`).
+#[inline(always)]
+fn value_noise_value_x8(qx: f32x8, qz: f32x8) -> f32x8 {
+    let ([a, b, c, d], fx, fz) = cell_corners(qx, qz);
+    let ux = fade_x8(fx);
+    let uy = fade_x8(fz);
     a + (b - a) * ux + (c - a) * uy + (a - b - c + d) * ux * uy
+}
+
+/// [`value_noise`](crate::noise::value_noise)'s gradient in eight lanes, bit for bit (for
+/// `|q| < 2²²`).
+#[inline(always)]
+fn value_noise_gradient_x8(qx: f32x8, qz: f32x8) -> (f32x8, f32x8) {
+    let ([a, b, c, d], fx, fz) = cell_corners(qx, qz);
+    // `fade`'s derivative `30 f² (f (f − 2) + 1)`, in its order.
+    let slope = |f: f32x8| f32x8::splat(30.0) * f * f * (f * (f - f32x8::splat(2.0)) + f32x8::ONE);
+    let (u, du) = (fade_x8(fx), slope(fx));
+    let (v, dv) = (fade_x8(fz), slope(fz));
+    let (k1, k2, k4) = (b - a, c - a, a - b - c + d);
+    (du * (k1 + k4 * v), dv * (k2 + k4 * u))
 }
 
 /// The octaves' lattice points of eight lanes: `q = F·p` for the first octave, then
@@ -269,5 +298,109 @@ impl FbmTerrain {
             walk.advance();
         }
         f32x8::splat(self.base()) + h
+    }
+
+    /// [`HeightField::shading_gradient`] (the fbm's [`Fbm::sample`](crate::noise::Fbm::sample)
+    /// gradient) at eight points in lanes, lane `i` bit for bit the scalar one where `active`;
+    /// the other lanes may hold anything (their gradients are anything).
+    #[must_use]
+    pub(crate) fn gradient_lanes(&self, x: f32x8, z: f32x8, active: u8) -> (f32x8, f32x8) {
+        if active == 0 {
+            return (f32x8::ZERO, f32x8::ZERO);
+        }
+        let inside =
+            ((x.abs() + z.abs()) * f32x8::splat(self.reach())).cmp_lt(f32x8::splat(FLOOR_LIMIT));
+        if (inside.move_mask() as u8) & active != active {
+            let (xs, zs) = (x.to_array(), z.to_array());
+            let (mut gx, mut gz) = ([0.0; TERRAIN_LANES], [0.0; TERRAIN_LANES]);
+            for i in 0..TERRAIN_LANES {
+                if active & (1 << i) != 0 {
+                    let g = self.shading_gradient(xs[i], zs[i]);
+                    (gx[i], gz[i]) = (g.x, g.y);
+                }
+            }
+            return (f32x8::from(gx), f32x8::from(gz));
+        }
+        // `Fbm::sample`'s sum: the octave matrices are the same for every lane, so they are
+        // the scalar ones, splatted.
+        let fbm = self.fbm();
+        let mut m = glam::Mat2::from_diagonal(glam::Vec2::splat(fbm.frequency));
+        let step = fbm.rotation * fbm.lacunarity;
+        let mut a = fbm.amplitude;
+        let (mut gx, mut gz) = (f32x8::ZERO, f32x8::ZERO);
+        for _ in 0..fbm.octaves {
+            let e = |v: f32| f32x8::splat(v);
+            let (c0, c1) = (m.x_axis, m.y_axis);
+            // `m * p` and `a * (mᵀ * n.gradient)`, in glam's order.
+            let qx = e(c0.x) * x + e(c1.x) * z;
+            let qz = e(c0.y) * x + e(c1.y) * z;
+            let (nx, nz) = value_noise_gradient_x8(qx, qz);
+            gx += e(a) * (e(c0.x) * nx + e(c0.y) * nz);
+            gz += e(a) * (e(c1.x) * nx + e(c1.y) * nz);
+            a *= fbm.gain;
+            m = step * m;
+        }
+        (gx, gz)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec2;
+    use wide::f32x8;
+
+    use crate::noise::tests::lcg;
+    use crate::scenes::TerrainScene;
+    use crate::terrain::HeightField;
+
+    /// Every active lane of `gradient_lanes` is the scalar `shading_gradient` bit for bit: over
+    /// the flight's region, at `(-0, -0)`, far out (the lanes go one by one) and with NaN
+    /// points and idle lanes holding NaN.
+    #[test]
+    fn gradients_in_lanes_are_the_scalar_gradients() {
+        for octaves in [1, 7, 12] {
+            let f = TerrainScene::fbm(octaves);
+            let mut s = 11u64;
+            for round in 0..4_000 {
+                let scale = if round % 97 == 0 { 1e6 } else { 300.0 };
+                let mut p: [Vec2; 8] = std::array::from_fn(|_| {
+                    Vec2::new(lcg(&mut s) - 0.5, lcg(&mut s) - 0.5) * scale
+                });
+                if round == 0 {
+                    p[0] = Vec2::new(-0.0, -0.0);
+                }
+                if round % 53 == 0 {
+                    p[round % 8] = Vec2::splat(f32::NAN);
+                }
+                let active = if round % 3 == 0 {
+                    (lcg(&mut s) * 255.0) as u8
+                } else {
+                    0xff
+                };
+                for (i, q) in p.iter_mut().enumerate() {
+                    if active & (1 << i) == 0 {
+                        *q = Vec2::splat(f32::NAN);
+                    }
+                }
+                let x = f32x8::from(p.map(|q| q.x));
+                let z = f32x8::from(p.map(|q| q.y));
+                let (gx, gz) = f.gradient_lanes(x, z, active);
+                let (gx, gz) = (gx.to_array(), gz.to_array());
+                for i in 0..8 {
+                    if active & (1 << i) != 0 {
+                        let want = f.shading_gradient(p[i].x, p[i].y);
+                        let same = |a: f32, b: f32| a.to_bits() == b.to_bits();
+                        assert!(
+                            same(gx[i], want.x) && same(gz[i], want.y),
+                            "{} octaves at {}: ({}, {}) vs {want}",
+                            octaves,
+                            p[i],
+                            gx[i],
+                            gz[i]
+                        );
+                    }
+                }
+            }
+        }
     }
 }
