@@ -326,6 +326,31 @@ fn bisection_march_of_eight_rays_is_the_scalar_march() {
     }
     eprintln!("bisection: hit, miss, step limit, inside, invalid: {outcomes:?}");
     assert!(outcomes[0] > 1000 && outcomes[1] > 1000 && outcomes[2] > 10);
+    // Rays under the ground, a budget of no steps or one, and idle lanes.
+    let under = Ray::new(Vec3::new(0.0, -30.0, 0.0), Vec3::Z).unwrap();
+    let mut r8: [Ray; TERRAIN_LANES] = std::array::from_fn(|i| rays[i * 997]);
+    r8[3] = under;
+    for max_steps in [0, 1, 2, scene.march.max_steps] {
+        let settings = MarchSettings {
+            max_steps,
+            ..scene.march
+        };
+        let far = [settings.max_distance; TERRAIN_LANES];
+        let got = march_bisection_x8(f, &r8, &far, &settings, 0.5, 2e-3, 0b1111_1011);
+        assert_eq!((got[2].outcome, got[2].steps), (Outcome::Miss, 0));
+        for i in (0..TERRAIN_LANES).filter(|&i| i != 2) {
+            let method = TerrainMarch::Bisection {
+                factor: 0.5,
+                min_step: 2e-3,
+            };
+            let want = march_terrain(f, &r8[i], &settings, method);
+            assert_eq!(got[i], want, "{max_steps} steps, lane {i}");
+            assert!(same(got[i].t, want.t) && same(got[i].distance, want.distance));
+        }
+        if max_steps > 0 {
+            assert_eq!(got[3].outcome, Outcome::Inside);
+        }
+    }
 }
 
 /// The plain frame (`shade`, one ray at a time) and the packet frame (`shade_span`, relaxed)

@@ -24,8 +24,10 @@ use crate::ray::Ray;
 
 use super::{FbmTerrain, HeightField};
 
+mod bisection;
 mod field;
 mod relaxed;
+pub use bisection::march_bisection_x8;
 pub(crate) use field::lane_mask;
 pub use field::{BoundX8, TERRAIN_LANES};
 pub use relaxed::march_local_relaxed_x8;
@@ -144,164 +146,44 @@ pub fn march_bounded_relaxed_x8(
     )
 }
 
-/// Where a lane of [`march_bisection_x8`] is.
-#[derive(Clone, Copy, Debug)]
-enum Phase {
-    /// Stepping from `t`.
-    Step,
-    /// Bisecting `[lo, hi]` after `iterations` evaluations; `lo_gap` is the gap at `lo`.
-    Bisect {
-        lo: f32,
-        hi: f32,
-        lo_gap: f32,
-        iterations: u32,
-    },
+/// `a.max(b)` of `f32` lane-wise: the other value where one is NaN.
+#[inline(always)]
+fn max_num(a: f32x8, b: f32x8) -> f32x8 {
+    // `fast_max` gives `b` where either is NaN.
+    b.is_nan().blend(a, a.fast_max(b))
 }
 
-/// [`march_terrain`](super::march_terrain) with [`TerrainMarch::Bisection`] of eight rays over
-/// an fbm terrain (lane `i` up to `max_distance[i]`, the other settings shared): lane `i` is
-/// `march_terrain(field, &rays[i], settings with max_distance[i], Bisection { factor,
-/// min_step })` bit for bit. Each lane is stepping or bisecting; either way it needs one height
-/// per round, and the eight heights are one [`FbmTerrain::height_x8`]. Lanes outside `active`
-/// return a zero-step miss.
-#[must_use]
-pub fn march_bisection_x8(
-    field: &FbmTerrain,
-    rays: &[Ray; TERRAIN_LANES],
-    max_distance: &[f32; TERRAIN_LANES],
-    settings: &MarchSettings,
-    factor: f32,
-    min_step: f32,
-    active: u8,
-) -> [MarchResult; TERRAIN_LANES] {
-    let result = |outcome, t: f32, steps: u32, distance: f32| MarchResult {
-        outcome,
-        t,
-        steps,
-        evals: steps,
-        distance: distance.clamp(-f32::MAX, f32::MAX),
-    };
-    let mut out = [result(Outcome::Miss, 0.0, 0, f32::MAX); TERRAIN_LANES];
-    let h_max = field.max_height();
-    let mut t = [0.0_f32; TERRAIN_LANES];
-    let mut t_above = [0.0_f32; TERRAIN_LANES];
-    let mut last = [f32::MAX; TERRAIN_LANES];
-    let mut steps = [0_u32; TERRAIN_LANES];
-    let mut phase = [Phase::Step; TERRAIN_LANES];
-    let mut at = [0.0_f32; TERRAIN_LANES];
-    let mut p = [Vec3::ZERO; TERRAIN_LANES];
-    let mut running = active;
-    loop {
-        // Each running lane names the parameter it needs the gap at, or finishes.
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            match &mut phase[i] {
-                Phase::Step => {
-                    if steps[i] >= settings.max_steps {
-                        out[i] = result(Outcome::StepLimit, t[i], steps[i], last[i]);
-                        running &= !(1 << i);
-                        continue;
-                    }
-                    steps[i] += 1;
-                    at[i] = t[i];
-                }
-                Phase::Bisect {
-                    lo,
-                    hi,
-                    lo_gap,
-                    iterations,
-                } => {
-                    if *iterations >= super::march::BISECTION_ITERATIONS
-                        || steps[i] >= settings.max_steps
-                        || *hi - *lo <= 1e-7 * hi.max(1.0)
-                    {
-                        out[i] = result(Outcome::Hit, *lo, steps[i], lo_gap.min(last[i].abs()));
-                        running &= !(1 << i);
-                        continue;
-                    }
-                    *iterations += 1;
-                    steps[i] += 1;
-                    at[i] = 0.5 * (*lo + *hi);
-                }
-            }
-            p[i] = rays[i].at(at[i]);
+/// The results of a packet march, filled in as its lanes stop.
+struct Finished {
+    out: [MarchResult; TERRAIN_LANES],
+}
+
+impl Finished {
+    /// Lanes `bits` stop with `outcome` at `t` after `evals` evaluations and `steps` steps,
+    /// `distance` their last distance (clamped to finite, as the scalar march does).
+    #[inline]
+    fn stop(
+        &mut self,
+        bits: u8,
+        outcome: Outcome,
+        (t, distance): (f32x8, f32x8),
+        evals: i32x8,
+        steps: u32,
+    ) {
+        if bits == 0 {
+            return;
         }
-        if running == 0 {
-            break;
-        }
-        let xs = p.map(|q| q.x);
-        let zs = p.map(|q| q.z);
-        let h = field.height_x8(&xs, &zs, running);
+        let (t, distance, evals) = (t.to_array(), distance.to_array(), evals.to_array());
         for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            let gap = p[i].y - h[i];
-            if let Phase::Bisect { lo, hi, lo_gap, .. } = &mut phase[i] {
-                if gap >= 0.0 {
-                    *lo = at[i];
-                    *lo_gap = gap;
-                } else {
-                    *hi = at[i];
-                }
-                continue;
-            }
-            let ti = t[i];
-            let mut stop = |r: MarchResult, running: &mut u8| {
-                out[i] = r;
-                *running &= !(1 << i);
-            };
-            if gap.is_nan() {
-                stop(
-                    result(Outcome::Invalid, ti, steps[i], last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            last[i] = gap;
-            let threshold = settings.threshold(ti);
-            if steps[i] == 1 && gap <= -threshold {
-                stop(result(Outcome::Inside, ti, steps[i], gap), &mut running);
-                continue;
-            }
-            let above_top = p[i].y - h_max;
-            if gap >= 0.0 && gap < threshold {
-                stop(result(Outcome::Hit, ti, steps[i], gap), &mut running);
-                continue;
-            }
-            if gap < 0.0 {
-                // Bracketed: t_above is above the surface, t below it.
-                phase[i] = Phase::Bisect {
-                    lo: t_above[i],
-                    hi: ti,
-                    lo_gap: f32::MAX,
-                    iterations: 0,
+            if bits & (1 << i) != 0 {
+                self.out[i] = MarchResult {
+                    outcome,
+                    t: t[i],
+                    steps,
+                    evals: evals[i] as u32,
+                    distance: distance[i].clamp(-f32::MAX, f32::MAX),
                 };
-                continue;
             }
-            t_above[i] = ti;
-            let step = (factor * gap).max(min_step * ti).max(above_top);
-            let next = ti + step;
-            if !(next <= max_distance[i]) {
-                let t = if next.is_finite() {
-                    next
-                } else {
-                    max_distance[i]
-                };
-                stop(result(Outcome::Miss, t, steps[i], last[i]), &mut running);
-                continue;
-            }
-            if next == ti {
-                stop(
-                    result(Outcome::StepLimit, ti, steps[i], last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            t[i] = next.max(0.0);
         }
     }
-    out
 }

@@ -13,49 +13,7 @@ use crate::ray::Ray;
 use super::super::local::RELAX_COOLDOWN;
 use super::super::{FbmTerrain, HeightField, LocalBounds, TileRay};
 use super::field::lane_mask;
-use super::TERRAIN_LANES;
-
-/// `a.max(b)` of `f32` lane-wise: the other value where one is NaN.
-#[inline(always)]
-fn max_num(a: f32x8, b: f32x8) -> f32x8 {
-    // `fast_max` gives `b` where either is NaN.
-    b.is_nan().blend(a, a.fast_max(b))
-}
-
-/// A march's state that goes into its [`MarchResult`]s, in lanes.
-struct Finished {
-    out: [MarchResult; TERRAIN_LANES],
-}
-
-impl Finished {
-    /// Lanes `bits` stop with `outcome` at `t` after `evals` evaluations and `steps` steps,
-    /// `distance` their last distance (clamped to finite, as the scalar march does).
-    #[inline]
-    fn stop(
-        &mut self,
-        bits: u8,
-        outcome: Outcome,
-        (t, distance): (f32x8, f32x8),
-        evals: i32x8,
-        steps: u32,
-    ) {
-        if bits == 0 {
-            return;
-        }
-        let (t, distance, evals) = (t.to_array(), distance.to_array(), evals.to_array());
-        for i in 0..TERRAIN_LANES {
-            if bits & (1 << i) != 0 {
-                self.out[i] = MarchResult {
-                    outcome,
-                    t: t[i],
-                    steps,
-                    evals: evals[i] as u32,
-                    distance: distance[i].clamp(-f32::MAX, f32::MAX),
-                };
-            }
-        }
-    }
-}
+use super::{max_num, Finished, TERRAIN_LANES};
 
 /// [`march_local_relaxed`](super::super::march_local_relaxed) of eight rays (lane `i` up to
 /// `max_distance[i]`), lane `i` equal to it bit for bit; lanes outside `active` return a
