@@ -171,6 +171,36 @@ pub fn march_terrain<H: HeightField + ?Sized>(
     result(Outcome::StepLimit, t, steps, last)
 }
 
+/// The bounded marches' test where the bound is below the threshold: the height difference
+/// `gap` decides (invalid at a NaN, inside at the first step at or below `−threshold`, a hit
+/// below `threshold`), else `None` and the march steps on; `last` becomes `gap`. `evals`
+/// counts the height already.
+#[inline]
+pub(super) fn gap_test(
+    gap: f32,
+    t: f32,
+    evals: u32,
+    step: u32,
+    threshold: f32,
+    last: &mut f32,
+) -> Option<MarchResult> {
+    let result = |outcome, distance: f32| MarchResult {
+        outcome,
+        t,
+        steps: step,
+        evals,
+        distance: distance.clamp(-f32::MAX, f32::MAX),
+    };
+    if gap.is_nan() {
+        return Some(result(Outcome::Invalid, *last));
+    }
+    *last = gap;
+    if step == 1 && gap <= -threshold {
+        return Some(result(Outcome::Inside, gap));
+    }
+    (gap < threshold).then(|| result(Outcome::Hit, gap))
+}
+
 /// The bounded march: step by [`HeightField::distance_bound`] (times the step factor); the
 /// height difference `y − h` is evaluated only where the bound is below the threshold (a bound
 /// never exceeds `y − h`, so no hit is missed), and is the hit test.
@@ -201,15 +231,8 @@ fn march_bounded<H: HeightField + ?Sized>(
         if d < threshold {
             let gap = p.y - field.height(p.x, p.z);
             evals += 1;
-            if gap.is_nan() {
-                return result(Outcome::Invalid, t, evals, step, last);
-            }
-            last = gap;
-            if step == 1 && gap <= -threshold {
-                return result(Outcome::Inside, t, evals, step, gap);
-            }
-            if gap < threshold {
-                return result(Outcome::Hit, t, evals, step, gap);
+            if let Some(r) = gap_test(gap, t, evals, step, threshold, &mut last) {
+                return r;
             }
         }
         let next = t + d.max(0.0) * settings.step_factor;

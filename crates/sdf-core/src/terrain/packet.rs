@@ -158,7 +158,60 @@ struct Finished {
     out: [MarchResult; TERRAIN_LANES],
 }
 
+/// A packet march's rays in lanes: each step's points are `origin + t · dir` lane-wise, as
+/// [`Ray::at`].
+struct RayLanes {
+    origin: (f32x8, f32x8, f32x8),
+    dir: (f32x8, f32x8, f32x8),
+}
+
+impl RayLanes {
+    /// The eight rays' origins and directions.
+    #[inline(always)]
+    fn new(rays: &[Ray; TERRAIN_LANES]) -> Self {
+        let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
+        RayLanes {
+            origin: (
+                lanes(|r| r.origin.x),
+                lanes(|r| r.origin.y),
+                lanes(|r| r.origin.z),
+            ),
+            dir: (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z)),
+        }
+    }
+
+    /// The points at `t`.
+    #[inline(always)]
+    fn at(&self, t: f32x8) -> (f32x8, f32x8, f32x8) {
+        let ((ox, oy, oz), (dx, dy, dz)) = (self.origin, self.dir);
+        (ox + t * dx, oy + t * dy, oz + t * dz)
+    }
+}
+
+/// [`MarchSettings::threshold`] in lanes.
+#[inline(always)]
+fn threshold_x8(settings: &MarchSettings, t: f32x8) -> f32x8 {
+    max_num(
+        f32x8::splat(settings.epsilon),
+        f32x8::splat(settings.relative_epsilon) * t,
+    )
+}
+
 impl Finished {
+    /// Every lane a zero-step miss until it stops.
+    #[inline]
+    fn new() -> Self {
+        Finished {
+            out: [MarchResult {
+                outcome: Outcome::Miss,
+                t: 0.0,
+                steps: 0,
+                evals: 0,
+                distance: f32::MAX,
+            }; TERRAIN_LANES],
+        }
+    }
+
     /// Lanes `bits` stop with `outcome` at `t` after `evals` evaluations and `steps` steps,
     /// `distance` their last distance (clamped to finite, as the scalar march does).
     #[inline]

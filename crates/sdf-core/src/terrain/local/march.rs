@@ -5,6 +5,7 @@
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
 
+use super::super::march::gap_test;
 use super::super::{FbmTerrain, HeightField};
 use super::{LocalBounds, TileRay};
 
@@ -71,15 +72,8 @@ pub fn march_local_relaxed(
         if d < threshold {
             let gap = p.y - full.unwrap_or_else(|| field.height(p.x, p.z));
             evals += 1;
-            if gap.is_nan() {
-                return result(Outcome::Invalid, t, evals, step, last);
-            }
-            last = gap;
-            if step == 1 && gap <= -threshold {
-                return result(Outcome::Inside, t, evals, step, gap);
-            }
-            if gap < threshold {
-                return result(Outcome::Hit, t, evals, step, gap);
+            if let Some(r) = gap_test(gap, t, evals, step, threshold, &mut last) {
+                return r;
             }
         }
         let sphere = d.max(0.0) * settings.step_factor;

@@ -10,7 +10,7 @@ use crate::ray::Ray;
 use super::super::march::BISECTION_ITERATIONS;
 use super::super::{FbmTerrain, HeightField};
 use super::field::lane_mask;
-use super::{max_num, Finished, TERRAIN_LANES};
+use super::{max_num, threshold_x8, Finished, RayLanes, TERRAIN_LANES};
 
 /// [`march_terrain`](super::super::march_terrain) with
 /// [`TerrainMarch::Bisection`](super::super::TerrainMarch::Bisection) of eight rays over an fbm
@@ -27,28 +27,10 @@ pub fn march_bisection_x8(
     min_step: f32,
     active: u8,
 ) -> [MarchResult; TERRAIN_LANES] {
-    let mut done = Finished {
-        out: [MarchResult {
-            outcome: Outcome::Miss,
-            t: 0.0,
-            steps: 0,
-            evals: 0,
-            distance: f32::MAX,
-        }; TERRAIN_LANES],
-    };
-    let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
-    let (ox, oy, oz) = (
-        lanes(|r| r.origin.x),
-        lanes(|r| r.origin.y),
-        lanes(|r| r.origin.z),
-    );
-    let (dx, dy, dz) = (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z));
+    let mut done = Finished::new();
+    let ray_lanes = RayLanes::new(rays);
     let t_max = f32x8::from(*max_distance);
     let top = f32x8::splat(field.max_height());
-    let (epsilon, relative) = (
-        f32x8::splat(settings.epsilon),
-        f32x8::splat(settings.relative_epsilon),
-    );
     let (factor, min_step) = (f32x8::splat(factor), f32x8::splat(min_step));
     let (zero, one, half) = (f32x8::ZERO, f32x8::ONE, f32x8::splat(0.5));
     let (mut t, mut t_above, mut last) = (zero, zero, f32x8::splat(f32::MAX));
@@ -107,7 +89,7 @@ pub fn march_bisection_x8(
         iterations += bytemuck::cast::<f32x8, i32x8>(bisect) & i32x8::ONE;
         steps += 1;
         let at = bisect.blend(half * (lo + hi), t);
-        let (x, y, z) = (ox + at * dx, oy + at * dy, oz + at * dz);
+        let (x, y, z) = ray_lanes.at(at);
         let h = field.height_lanes(x, z, running.move_mask() as u8);
         let gap = y - h;
         let count = i32x8::splat(steps as i32);
@@ -128,7 +110,7 @@ pub fn march_bisection_x8(
         );
         let stepping = stepping & !invalid;
         last = stepping.blend(gap, last);
-        let threshold = max_num(epsilon, relative * t);
+        let threshold = threshold_x8(settings, t);
         let inside = if steps == 1 {
             stepping & gap.cmp_le(-threshold)
         } else {

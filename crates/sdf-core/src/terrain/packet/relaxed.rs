@@ -13,7 +13,7 @@ use crate::ray::Ray;
 use super::super::local::RELAX_COOLDOWN;
 use super::super::{FbmTerrain, HeightField, LocalBounds, TileRay};
 use super::field::lane_mask;
-use super::{max_num, Finished, TERRAIN_LANES};
+use super::{max_num, threshold_x8, Finished, RayLanes, TERRAIN_LANES};
 
 /// [`march_local_relaxed`](super::super::march_local_relaxed) of eight rays (lane `i` up to
 /// `max_distance[i]`), lane `i` equal to it bit for bit; lanes outside `active` return a
@@ -36,30 +36,12 @@ pub fn march_local_relaxed_x8(
     active: u8,
 ) -> [MarchResult; TERRAIN_LANES] {
     let bounds = bounds.filter(|g| g.terrain() == field);
-    let mut done = Finished {
-        out: [MarchResult {
-            outcome: Outcome::Miss,
-            t: 0.0,
-            steps: 0,
-            evals: 0,
-            distance: f32::MAX,
-        }; TERRAIN_LANES],
-    };
+    let mut done = Finished::new();
     // The rays in lanes: each step's points are `origin + t · dir` lane-wise, as `Ray::at`.
-    let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
-    let (ox, oy, oz) = (
-        lanes(|r| r.origin.x),
-        lanes(|r| r.origin.y),
-        lanes(|r| r.origin.z),
-    );
-    let (dx, dy, dz) = (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z));
+    let ray_lanes = RayLanes::new(rays);
     let tile_rays = rays.map(|r| TileRay::new(&r));
     let t_max = f32x8::from(*max_distance);
     let factor = f32x8::splat(settings.step_factor);
-    let (epsilon, relative) = (
-        f32x8::splat(settings.epsilon),
-        f32x8::splat(settings.relative_epsilon),
-    );
     let (one, zero) = (f32x8::ONE, f32x8::ZERO);
     let relaxing = relaxation > 1.0;
     let relax = f32x8::splat(relaxation.max(1.0));
@@ -75,7 +57,7 @@ pub fn march_local_relaxed_x8(
     let mut running = lane_mask(active);
     let mut step = 1;
     while bits != 0 && step <= settings.max_steps {
-        let (x, y, z) = (ox + t * dx, oy + t * dy, oz + t * dz);
+        let (x, y, z) = ray_lanes.at(t);
         let b = field.distance_bound_lanes(x, y, z, bits);
         // The local bounds, the tiles under the points and their own height bounds, in lanes.
         let (d, cells, own_top) = match bounds {
@@ -108,7 +90,7 @@ pub fn march_local_relaxed_x8(
         t = back.blend(t_prev + safe_prev, t);
         let mut go = running_ok & !back;
         last = go.blend(d, last);
-        let threshold = max_num(epsilon, relative * t);
+        let threshold = threshold_x8(settings, t);
         let near = go & d.cmp_lt(threshold);
         let near_bits = near.move_mask() as u8;
         if near_bits != 0 {
@@ -155,7 +137,8 @@ pub fn march_local_relaxed_x8(
                 // `clear_ahead_in` in lanes where it is quick: infinite above all the ground
                 // and not coming down, 0 at or below the own tile's bound (the walk's first
                 // test; infinite without a tile), else the walk, lane by lane.
-                let above = dy.cmp_ge(zero) & y.cmp_gt(f32x8::splat(field.max_height()));
+                let above =
+                    ray_lanes.dir.1.cmp_ge(zero) & y.cmp_gt(f32x8::splat(field.max_height()));
                 let walking = (go & !above & y.cmp_gt(own_top)).move_mask() as u8;
                 let mut clear = above.blend(f32x8::splat(f32::INFINITY), zero);
                 if walking != 0 {
