@@ -17,7 +17,7 @@
 //! in lanes is `field.rs`; the shadows and the marches are here.
 
 use glam::Vec3;
-use wide::{f32x8, i32x8, CmpGt, CmpLt};
+use wide::{f32x8, i32x8, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
@@ -198,6 +198,39 @@ fn threshold_x8(settings: &MarchSettings, t: f32x8) -> f32x8 {
 }
 
 impl Finished {
+    /// The end of a step for the lanes `going` from `t` to `next`: a miss where `next` passes
+    /// `t_max` (at `next` where it is finite, else at `t_max`), a step limit where `next` is
+    /// `t` (the step no longer moves it); the lanes that go on.
+    #[inline(always)]
+    fn step_on(
+        &mut self,
+        going: f32x8,
+        (t, next, t_max): (f32x8, f32x8, f32x8),
+        last: f32x8,
+        evals: i32x8,
+        steps: u32,
+    ) -> f32x8 {
+        let miss = going & !next.cmp_le(t_max);
+        let miss_t = next.is_finite().blend(next, t_max);
+        self.stop(
+            miss.move_mask() as u8,
+            Outcome::Miss,
+            (miss_t, last),
+            evals,
+            steps,
+        );
+        let going = going & !miss;
+        let stuck = going & next.cmp_eq(t);
+        self.stop(
+            stuck.move_mask() as u8,
+            Outcome::StepLimit,
+            (t, last),
+            evals,
+            steps,
+        );
+        going & !stuck
+    }
+
     /// Every lane a zero-step miss until it stops.
     #[inline]
     fn new() -> Self {

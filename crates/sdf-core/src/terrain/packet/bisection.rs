@@ -138,25 +138,7 @@ pub fn march_bisection_x8(
         t_above = stepping.blend(t, t_above);
         let step = max_num(max_num(factor * gap, min_step * t), y - top);
         let next = t + step;
-        let miss = stepping & !next.cmp_le(t_max);
-        let miss_t = next.is_finite().blend(next, t_max);
-        done.stop(
-            miss.move_mask() as u8,
-            Outcome::Miss,
-            (miss_t, last),
-            count,
-            steps,
-        );
-        let stepping = stepping & !miss;
-        let stuck = stepping & next.cmp_eq(t);
-        done.stop(
-            stuck.move_mask() as u8,
-            Outcome::StepLimit,
-            (t, last),
-            count,
-            steps,
-        );
-        let stepping = stepping & !stuck;
+        let stepping = done.step_on(stepping, (t, next, t_max), last, count, steps);
         t = stepping.blend(max_num(next, zero), t);
         running = (running & bisecting) | stepping;
     }

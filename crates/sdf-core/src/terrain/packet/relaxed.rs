@@ -168,26 +168,7 @@ pub fn march_local_relaxed_x8(
             safe_prev = relaxed_lanes.blend(safe, safe_prev);
             taken = relaxed_lanes.blend(next - t, taken);
         }
-        let miss = go & !next.cmp_le(t_max);
-        // A miss ends at `next` where it is finite, else at the far limit.
-        let miss_t = (next.is_finite()).blend(next, t_max);
-        done.stop(
-            miss.move_mask() as u8,
-            Outcome::Miss,
-            (miss_t, last),
-            evals,
-            step,
-        );
-        let go = go & !miss;
-        let stuck = go & next.cmp_eq(t);
-        done.stop(
-            stuck.move_mask() as u8,
-            Outcome::StepLimit,
-            (t, last),
-            evals,
-            step,
-        );
-        let go = go & !stuck;
+        let go = done.step_on(go, (t, next, t_max), last, evals, step);
         t = go.blend(next, t);
         running = go | back;
         bits = running.move_mask() as u8;
