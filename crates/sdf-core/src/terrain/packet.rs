@@ -17,16 +17,20 @@
 //! in lanes is `field.rs`; the shadows and the marches are here.
 
 use glam::Vec3;
-use wide::{f32x8, i32x8, CmpGt, CmpLt};
+use wide::{f32x8, i32x8, CmpEq, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::ray::Ray;
 
-use super::{FbmTerrain, HeightField, LocalBounds, TileRay};
+use super::{FbmTerrain, HeightField};
 
+mod bisection;
 mod field;
-use field::lane_mask;
+mod relaxed;
+pub use bisection::march_bisection_x8;
+pub(crate) use field::lane_mask;
 pub use field::{BoundX8, TERRAIN_LANES};
+pub use relaxed::march_local_relaxed_x8;
 
 /// [`terrain_shadow`](super::terrain_shadow) from eight origins toward one light: lane `i` is
 /// `terrain_shadow(field, origins[i], to_light, k, max_steps)` bit for bit; lanes outside
@@ -142,358 +146,130 @@ pub fn march_bounded_relaxed_x8(
     )
 }
 
-/// [`march_bounded_relaxed_x8`] with each step's bound raised by the terrain's
-/// [`LocalBounds`] ([`LocalBounds::refine`]), and each step at least the segment the ray is
-/// known to run above the tiles ([`LocalBounds::clear_ahead`], not relaxed). `None`, or bounds
-/// of another terrain, is [`march_bounded_relaxed_x8`] bit for bit. The raised bound never
-/// exceeds `y − h`, so the same hit test and the same overlap test hold; the steps are other
-/// ones (not bit-equal: `tests/tests/terrain_packets.rs` holds the frames to the plain ones,
-/// `tests/tests/terrain_local.rs` the bounds to the terrain).
-#[must_use]
-pub fn march_local_relaxed_x8(
-    field: &FbmTerrain,
-    bounds: Option<&LocalBounds>,
-    rays: &[Ray; TERRAIN_LANES],
-    max_distance: &[f32; TERRAIN_LANES],
-    settings: &MarchSettings,
-    relaxation: f32,
-    active: u8,
-) -> [MarchResult; TERRAIN_LANES] {
-    let bounds = bounds.filter(|g| g.terrain() == field);
-    let mut out = [MarchResult {
-        outcome: Outcome::Miss,
-        t: 0.0,
-        steps: 0,
-        evals: 0,
-        distance: f32::MAX,
-    }; TERRAIN_LANES];
-    let result = |outcome, t: f32, evals: u32, steps: u32, distance: f32| MarchResult {
-        outcome,
-        t,
-        steps,
-        evals,
-        distance: distance.clamp(-f32::MAX, f32::MAX),
-    };
-    let mut t = [0.0_f32; TERRAIN_LANES];
-    let mut last = [f32::MAX; TERRAIN_LANES];
-    let mut evals = [0_u32; TERRAIN_LANES];
-    let mut running = active;
-    let mut p = [Vec3::ZERO; TERRAIN_LANES];
-    let mut step = 1;
-    // Over-relaxation: each lane's factor, the point before, its safe step and the step taken.
-    let mut omega = [relaxation.max(1.0); TERRAIN_LANES];
-    let tile_rays = rays.map(|r| TileRay::new(&r));
-    // Safe steps still to take after a failed overlap test before relaxing again.
-    let mut cool = [0_u32; TERRAIN_LANES];
-    let mut t_prev = [0.0_f32; TERRAIN_LANES];
-    let mut safe_prev = [0.0_f32; TERRAIN_LANES];
-    let mut taken = [0.0_f32; TERRAIN_LANES];
-    // The rays in lanes: each step's points are `origin + t · dir` lane-wise, as `Ray::at`.
-    let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
-    let (ox, oy, oz) = (
-        lanes(|r| r.origin.x),
-        lanes(|r| r.origin.y),
-        lanes(|r| r.origin.z),
-    );
-    let (dx, dy, dz) = (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z));
-    while running != 0 && step <= settings.max_steps {
-        let tv = f32x8::from(t);
-        let (x, y, z) = (ox + tv * dx, oy + tv * dy, oz + tv * dz);
-        let b = field.distance_bound_lanes(x, y, z, running);
-        let (xs, ys, zs) = (x.to_array(), y.to_array(), z.to_array());
-        for i in 0..TERRAIN_LANES {
-            p[i] = Vec3::new(xs[i], ys[i], zs[i]);
-        }
-        // The local bounds and the tiles under the points, in lanes.
-        let (refined, cells) = match bounds {
-            Some(g) => g.refine_x8((x, y, z), &b.bound, &b.full, &b.height, running),
-            None => (b.bound, [None; TERRAIN_LANES]),
-        };
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            let (d, cell) = (refined[i], cells[i]);
-            evals[i] += 1;
-            let mut stop = |r: MarchResult, running: &mut u8| {
-                out[i] = r;
-                *running &= !(1 << i);
-            };
-            if d.is_nan() {
-                stop(
-                    result(Outcome::Invalid, t[i], evals[i], step, last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            if omega[i] > 1.0
-                && step > 1
-                && d.max(0.0) * settings.step_factor + safe_prev[i] < taken[i]
-            {
-                // The spheres do not overlap: back to the safe step, no more relaxing.
-                omega[i] = 1.0;
-                cool[i] = RELAX_COOLDOWN;
-                t[i] = t_prev[i] + safe_prev[i];
-                continue;
-            }
-            last[i] = d;
-            let threshold = settings.threshold(t[i]);
-            if d < threshold {
-                let pi = p[i];
-                let height = if b.full[i] {
-                    b.height[i]
-                } else {
-                    field.height(pi.x, pi.z)
-                };
-                let gap = pi.y - height;
-                evals[i] += 1;
-                if gap.is_nan() {
-                    stop(
-                        result(Outcome::Invalid, t[i], evals[i], step, last[i]),
-                        &mut running,
-                    );
-                    continue;
-                }
-                last[i] = gap;
-                if step == 1 && gap <= -threshold {
-                    stop(
-                        result(Outcome::Inside, t[i], evals[i], step, gap),
-                        &mut running,
-                    );
-                    continue;
-                }
-                if gap < threshold {
-                    stop(
-                        result(Outcome::Hit, t[i], evals[i], step, gap),
-                        &mut running,
-                    );
-                    continue;
-                }
-            }
-            let sphere = d.max(0.0) * settings.step_factor;
-            // The segment the local bounds know to be clear may be longer (not relaxed: past
-            // its end the ground may be near).
-            let safe = match bounds {
-                Some(g) => sphere.max(
-                    g.clear_ahead_in(cell, &tile_rays[i], t[i], max_distance[i])
-                        * settings.step_factor,
-                ),
-                None => sphere,
-            };
-            let mut next = t[i] + safe;
-            if omega[i] == 1.0 && relaxation > 1.0 {
-                if cool[i] == 0 {
-                    omega[i] = relaxation;
-                } else {
-                    cool[i] -= 1;
-                }
-            }
-            if omega[i] > 1.0 {
-                let relaxed = t[i] + (sphere * omega[i]).max(safe);
-                if relaxed <= max_distance[i] {
-                    next = relaxed;
-                }
-                (t_prev[i], safe_prev[i], taken[i]) = (t[i], safe, next - t[i]);
-            }
-            if !(next <= max_distance[i]) {
-                let t = if next.is_finite() {
-                    next
-                } else {
-                    max_distance[i]
-                };
-                stop(
-                    result(Outcome::Miss, t, evals[i], step, last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            if next == t[i] {
-                stop(
-                    result(Outcome::StepLimit, t[i], evals[i], step, last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            t[i] = next;
-        }
-        step += 1;
-    }
-    for i in 0..TERRAIN_LANES {
-        if running & (1 << i) != 0 {
-            out[i] = result(
-                Outcome::StepLimit,
-                t[i],
-                evals[i],
-                settings.max_steps,
-                last[i],
-            );
-        }
-    }
-    out
+/// `a.max(b)` of `f32` lane-wise: the other value where one is NaN.
+#[inline(always)]
+fn max_num(a: f32x8, b: f32x8) -> f32x8 {
+    // `fast_max` gives `b` where either is NaN.
+    b.is_nan().blend(a, a.fast_max(b))
 }
 
-/// Safe steps a lane of [`march_local_relaxed_x8`] takes after a failed overlap test before
-/// it relaxes again (1 took 5 % fewer steps than never relaxing again, 0 and 3 about 2 %).
-const RELAX_COOLDOWN: u32 = 1;
-
-/// Where a lane of [`march_bisection_x8`] is.
-#[derive(Clone, Copy, Debug)]
-enum Phase {
-    /// Stepping from `t`.
-    Step,
-    /// Bisecting `[lo, hi]` after `iterations` evaluations; `lo_gap` is the gap at `lo`.
-    Bisect {
-        lo: f32,
-        hi: f32,
-        lo_gap: f32,
-        iterations: u32,
-    },
+/// The results of a packet march, filled in as its lanes stop.
+struct Finished {
+    out: [MarchResult; TERRAIN_LANES],
 }
 
-/// [`march_terrain`](super::march_terrain) with [`TerrainMarch::Bisection`] of eight rays over
-/// an fbm terrain (lane `i` up to `max_distance[i]`, the other settings shared): lane `i` is
-/// `march_terrain(field, &rays[i], settings with max_distance[i], Bisection { factor,
-/// min_step })` bit for bit. Each lane is stepping or bisecting; either way it needs one height
-/// per round, and the eight heights are one [`FbmTerrain::height_x8`]. Lanes outside `active`
-/// return a zero-step miss.
-#[must_use]
-pub fn march_bisection_x8(
-    field: &FbmTerrain,
-    rays: &[Ray; TERRAIN_LANES],
-    max_distance: &[f32; TERRAIN_LANES],
-    settings: &MarchSettings,
-    factor: f32,
-    min_step: f32,
-    active: u8,
-) -> [MarchResult; TERRAIN_LANES] {
-    let result = |outcome, t: f32, steps: u32, distance: f32| MarchResult {
-        outcome,
-        t,
-        steps,
-        evals: steps,
-        distance: distance.clamp(-f32::MAX, f32::MAX),
-    };
-    let mut out = [result(Outcome::Miss, 0.0, 0, f32::MAX); TERRAIN_LANES];
-    let h_max = field.max_height();
-    let mut t = [0.0_f32; TERRAIN_LANES];
-    let mut t_above = [0.0_f32; TERRAIN_LANES];
-    let mut last = [f32::MAX; TERRAIN_LANES];
-    let mut steps = [0_u32; TERRAIN_LANES];
-    let mut phase = [Phase::Step; TERRAIN_LANES];
-    let mut at = [0.0_f32; TERRAIN_LANES];
-    let mut p = [Vec3::ZERO; TERRAIN_LANES];
-    let mut running = active;
-    loop {
-        // Each running lane names the parameter it needs the gap at, or finishes.
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            match &mut phase[i] {
-                Phase::Step => {
-                    if steps[i] >= settings.max_steps {
-                        out[i] = result(Outcome::StepLimit, t[i], steps[i], last[i]);
-                        running &= !(1 << i);
-                        continue;
-                    }
-                    steps[i] += 1;
-                    at[i] = t[i];
-                }
-                Phase::Bisect {
-                    lo,
-                    hi,
-                    lo_gap,
-                    iterations,
-                } => {
-                    if *iterations >= super::march::BISECTION_ITERATIONS
-                        || steps[i] >= settings.max_steps
-                        || *hi - *lo <= 1e-7 * hi.max(1.0)
-                    {
-                        out[i] = result(Outcome::Hit, *lo, steps[i], lo_gap.min(last[i].abs()));
-                        running &= !(1 << i);
-                        continue;
-                    }
-                    *iterations += 1;
-                    steps[i] += 1;
-                    at[i] = 0.5 * (*lo + *hi);
-                }
-            }
-            p[i] = rays[i].at(at[i]);
-        }
-        if running == 0 {
-            break;
-        }
-        let xs = p.map(|q| q.x);
-        let zs = p.map(|q| q.z);
-        let h = field.height_x8(&xs, &zs, running);
-        for i in 0..TERRAIN_LANES {
-            if running & (1 << i) == 0 {
-                continue;
-            }
-            let gap = p[i].y - h[i];
-            if let Phase::Bisect { lo, hi, lo_gap, .. } = &mut phase[i] {
-                if gap >= 0.0 {
-                    *lo = at[i];
-                    *lo_gap = gap;
-                } else {
-                    *hi = at[i];
-                }
-                continue;
-            }
-            let ti = t[i];
-            let mut stop = |r: MarchResult, running: &mut u8| {
-                out[i] = r;
-                *running &= !(1 << i);
-            };
-            if gap.is_nan() {
-                stop(
-                    result(Outcome::Invalid, ti, steps[i], last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            last[i] = gap;
-            let threshold = settings.threshold(ti);
-            if steps[i] == 1 && gap <= -threshold {
-                stop(result(Outcome::Inside, ti, steps[i], gap), &mut running);
-                continue;
-            }
-            let above_top = p[i].y - h_max;
-            if gap >= 0.0 && gap < threshold {
-                stop(result(Outcome::Hit, ti, steps[i], gap), &mut running);
-                continue;
-            }
-            if gap < 0.0 {
-                // Bracketed: t_above is above the surface, t below it.
-                phase[i] = Phase::Bisect {
-                    lo: t_above[i],
-                    hi: ti,
-                    lo_gap: f32::MAX,
-                    iterations: 0,
-                };
-                continue;
-            }
-            t_above[i] = ti;
-            let step = (factor * gap).max(min_step * ti).max(above_top);
-            let next = ti + step;
-            if !(next <= max_distance[i]) {
-                let t = if next.is_finite() {
-                    next
-                } else {
-                    max_distance[i]
-                };
-                stop(result(Outcome::Miss, t, steps[i], last[i]), &mut running);
-                continue;
-            }
-            if next == ti {
-                stop(
-                    result(Outcome::StepLimit, ti, steps[i], last[i]),
-                    &mut running,
-                );
-                continue;
-            }
-            t[i] = next.max(0.0);
+/// A packet march's rays in lanes: each step's points are `origin + t · dir` lane-wise, as
+/// [`Ray::at`].
+struct RayLanes {
+    origin: (f32x8, f32x8, f32x8),
+    dir: (f32x8, f32x8, f32x8),
+}
+
+impl RayLanes {
+    /// The eight rays' origins and directions.
+    #[inline(always)]
+    fn new(rays: &[Ray; TERRAIN_LANES]) -> Self {
+        let lanes = |f: fn(&Ray) -> f32| f32x8::from(rays.each_ref().map(f));
+        RayLanes {
+            origin: (
+                lanes(|r| r.origin.x),
+                lanes(|r| r.origin.y),
+                lanes(|r| r.origin.z),
+            ),
+            dir: (lanes(|r| r.dir.x), lanes(|r| r.dir.y), lanes(|r| r.dir.z)),
         }
     }
-    out
+
+    /// The points at `t`.
+    #[inline(always)]
+    fn at(&self, t: f32x8) -> (f32x8, f32x8, f32x8) {
+        let ((ox, oy, oz), (dx, dy, dz)) = (self.origin, self.dir);
+        (ox + t * dx, oy + t * dy, oz + t * dz)
+    }
+}
+
+/// [`MarchSettings::threshold`] in lanes.
+#[inline(always)]
+fn threshold_x8(settings: &MarchSettings, t: f32x8) -> f32x8 {
+    max_num(
+        f32x8::splat(settings.epsilon),
+        f32x8::splat(settings.relative_epsilon) * t,
+    )
+}
+
+impl Finished {
+    /// The end of a step for the lanes `going` from `t` to `next`: a miss where `next` passes
+    /// `t_max` (at `next` where it is finite, else at `t_max`), a step limit where `next` is
+    /// `t` (the step no longer moves it); the lanes that go on.
+    #[inline(always)]
+    fn step_on(
+        &mut self,
+        going: f32x8,
+        (t, next, t_max): (f32x8, f32x8, f32x8),
+        last: f32x8,
+        evals: i32x8,
+        steps: u32,
+    ) -> f32x8 {
+        let miss = going & !next.cmp_le(t_max);
+        let miss_t = next.is_finite().blend(next, t_max);
+        self.stop(
+            miss.move_mask() as u8,
+            Outcome::Miss,
+            (miss_t, last),
+            evals,
+            steps,
+        );
+        let going = going & !miss;
+        let stuck = going & next.cmp_eq(t);
+        self.stop(
+            stuck.move_mask() as u8,
+            Outcome::StepLimit,
+            (t, last),
+            evals,
+            steps,
+        );
+        going & !stuck
+    }
+
+    /// Every lane a zero-step miss until it stops.
+    #[inline]
+    fn new() -> Self {
+        Finished {
+            out: [MarchResult {
+                outcome: Outcome::Miss,
+                t: 0.0,
+                steps: 0,
+                evals: 0,
+                distance: f32::MAX,
+            }; TERRAIN_LANES],
+        }
+    }
+
+    /// Lanes `bits` stop with `outcome` at `t` after `evals` evaluations and `steps` steps,
+    /// `distance` their last distance (clamped to finite, as the scalar march does).
+    #[inline]
+    fn stop(
+        &mut self,
+        bits: u8,
+        outcome: Outcome,
+        (t, distance): (f32x8, f32x8),
+        evals: i32x8,
+        steps: u32,
+    ) {
+        if bits == 0 {
+            return;
+        }
+        let (t, distance, evals) = (t.to_array(), distance.to_array(), evals.to_array());
+        for i in 0..TERRAIN_LANES {
+            if bits & (1 << i) != 0 {
+                self.out[i] = MarchResult {
+                    outcome,
+                    t: t[i],
+                    steps,
+                    evals: evals[i] as u32,
+                    distance: distance[i].clamp(-f32::MAX, f32::MAX),
+                };
+            }
+        }
+    }
 }
