@@ -87,7 +87,11 @@ fn two_spans_at_once_equal_the_plain_loop_on_rows_with_a_short_end() {
             let label = format!("{w}x{h}, {bounces} bounces");
             assert_eq!(pc, fc, "{label}: counters");
             assert!(fc.reflection_rays > 0, "{label}: reflections were traced");
-            let off = plain.pixels.iter().zip(&fast.pixels).filter(|(a, b)| a != b);
+            let off = plain
+                .pixels
+                .iter()
+                .zip(&fast.pixels)
+                .filter(|(a, b)| a != b);
             assert_eq!(off.count(), 0, "{label}: pixels differ");
         }
     }
