@@ -141,13 +141,8 @@ fn same(a: Vec3, b: Vec3) -> bool {
 /// `radiance_of_ray_lanes_x8` of odd rays against `radiance` ray by ray: directions that
 /// are not unit (up steeper than the zenith, so the sky's clamp bites), zero, NaN or
 /// infinite, origins NaN, infinite or far away, mixed in one packet with ordinary rays (the
-/// direct light and the sky are summed in lanes, with masks per light and outcome). Without
-/// `nan_dirs` the directions with a NaN component are left out.
-fn assert_odd_rays_are_shaded_as_each_ray_alone<S: sdf_core::Sdf>(
-    scene: &Scene<S>,
-    label: &str,
-    nan_dirs: bool,
-) {
+/// direct light and the sky are summed in lanes, with masks per light and outcome).
+fn assert_odd_rays_are_shaded_as_each_ray_alone<S: sdf_core::Sdf>(scene: &Scene<S>, label: &str) {
     use sdf_core::ray::Ray;
     use sdf_core::shading::packet_of;
     let shader = SceneShader::new(scene);
@@ -165,10 +160,6 @@ fn assert_odd_rays_are_shaded_as_each_ray_alone<S: sdf_core::Sdf>(
         Vec3::new(1e-39, -1e-39, 1e-39),
         forward * 3.0,
     ];
-    let odd_dirs: Vec<Vec3> = odd_dirs
-        .into_iter()
-        .filter(|d| nan_dirs || !d.is_nan())
-        .collect();
     let odd_origins = [
         Vec3::new(nan, 1.0, 0.0),
         Vec3::splat(inf),
@@ -217,18 +208,17 @@ fn odd_rays_in_lanes_are_shaded_as_each_ray_alone() {
     use sdf_core::scene::{ShadingModel, Shadows};
     use sdf_core::scenes::{BasicObjects, MaterialsScene, OcclusionScene};
     let ch11 = CameraEffectsScene::scene(None, None);
-    assert_odd_rays_are_shaded_as_each_ray_alone(&ch11, "ch11", true);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&ch11, "ch11");
     let basic = BasicObjects::scene(ShadingModel::BlinnPhong, Shadows::Hard);
-    assert_odd_rays_are_shaded_as_each_ray_alone(&basic, "basic objects", true);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&basic, "basic objects");
     let soft = BasicObjects::scene(ShadingModel::Pbr, Shadows::Improved { k: 8.0 });
-    assert_odd_rays_are_shaded_as_each_ray_alone(&soft, "basic objects, PBR, soft", true);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&soft, "basic objects, PBR, soft");
     let materials = MaterialsScene::scene(MaterialsScene::KINDS, true, 0.9);
-    assert_odd_rays_are_shaded_as_each_ray_alone(&materials, "materials", true);
-    // Chapter 9's field in lanes is not its scalar field at NaN points (a NaN direction
-    // marches 10 steps in lanes and 6 alone, found by this test; the scene is outside this
-    // change), so its rays keep their directions' components numbers.
+    assert_odd_rays_are_shaded_as_each_ray_alone(&materials, "materials");
+    // Chapter 9's field in lanes once took `fast_min` where its scalar field takes
+    // `f32::min`, so a NaN direction marched 10 steps in lanes and 6 alone (found here).
     let ao = OcclusionScene::scene(Some(OcclusionScene::AO));
-    assert_odd_rays_are_shaded_as_each_ray_alone(&ao, "occlusion", false);
+    assert_odd_rays_are_shaded_as_each_ray_alone(&ao, "occlusion");
 }
 
 /// `display_span` (the chapter's display pass, eight pixels in SIMD lanes) is `display` of

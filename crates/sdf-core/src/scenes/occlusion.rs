@@ -166,13 +166,13 @@ impl OcclusionScene {
     /// `sample` in SIMD lanes, the same operations in the same order.
     #[inline(always)]
     fn sample_x8(&self, p: Vec3x8) -> SampleX8 {
-        let walls = (F8::splat(Self::BACK) - p.z).fast_min(p.x - F8::splat(Self::LEFT));
+        let walls = (F8::splat(Self::BACK) - p.z).min(p.x - F8::splat(Self::LEFT));
         let steps = sd_box_x8(p - Vec3::new(-2.4, 0.25, 0.3), Vec3::new(0.6, 0.25, 0.9))
-            .fast_min(sd_box_x8(
+            .min(sd_box_x8(
                 p - Vec3::new(-2.55, 0.75, 0.6),
                 Vec3::new(0.45, 0.25, 0.6),
             ))
-            .fast_min(sd_box_x8(
+            .min(sd_box_x8(
                 p - Vec3::new(-2.7, 1.25, 0.9),
                 Vec3::new(0.3, 0.25, 0.3),
             ));
@@ -191,7 +191,7 @@ impl OcclusionScene {
                 sd_torus_x8(p - Self::TORUS_CENTRE, 0.6, 0.2),
                 Self::TORUS,
             ))
-            .union(SampleX8::new(steps.fast_min(block), Self::BOXES))
+            .union(SampleX8::new(steps.min(block), Self::BOXES))
     }
 }
 
