@@ -18,7 +18,7 @@ use glam::Vec3;
 use wide::{CmpEq, CmpGe, CmpGt, CmpLe, CmpLt};
 
 use crate::march::{march, march_along, MarchResult, MarchSettings, Outcome};
-use crate::packet::{march_x8_between, sd_plane_x8, Vec3x8, F8, LANES};
+use crate::packet::{march_x8_between, sd_plane_x8, MarchX8, Segments, Vec3x8, F8, LANES};
 use crate::primitives::sd_plane;
 use crate::ray::Ray;
 use crate::sdf::Sdf;
@@ -27,10 +27,12 @@ use crate::shadows::{shadow_ray, ShadowRay};
 mod aabb;
 mod checks;
 mod empty;
+mod pair;
 pub use aabb::Aabb;
 pub(crate) use checks::first_violation;
 pub use checks::{floor_alone_violation, layout_violation, parts_violation, sample_points};
 pub use empty::{empty_space_violation, march_x8_skipping, Ball, EmptySpace};
+pub use pair::march2_layout_lanes_x8;
 
 static TEXTBOOK: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
@@ -346,6 +348,31 @@ pub fn march_layout_lanes_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
     out: &mut [MarchResult; LANES],
 ) {
+    let pieces = layout_pieces_x8(sdf, layout, lanes, active, settings, out);
+    let s = &pieces.segments;
+    if s.active != 0 {
+        let inside = match space {
+            Some(space) => march_x8_skipping(
+                sdf, space, s.origin, s.dir, s.start, s.end, s.active, settings,
+            ),
+            None => march_segments(sdf, s, settings),
+        };
+        pieces.finish(&inside, out);
+    }
+}
+
+/// The part of [`march_layout_lanes_x8`] before the march inside the box: every lane of
+/// `out` reset, the inactive lanes left so, the floor lanes answered analytically and the rays
+/// that start below the floor marched the plain way; what is left to march is returned.
+#[inline]
+fn layout_pieces_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    lanes: &RayLanes,
+    active: u32,
+    settings: &MarchSettings,
+    out: &mut [MarchResult; LANES],
+) -> LayoutPieces {
     let RayLanes {
         o,
         d,
@@ -391,23 +418,50 @@ pub fn march_layout_lanes_x8<S: Sdf + ?Sized>(
             set_analytic(&mut out[i], floors[i], 0, reach[i]);
         }
     }
-    let (starts, ends) = (t0, t1.fast_min(limit));
-    if marched != 0 {
-        let inside = match space {
-            Some(space) => march_x8_skipping(sdf, space, o, d, starts, ends, marched, settings),
-            None => march_x8_between(sdf, o, d, starts, ends, marched, settings),
-        };
+    LayoutPieces {
+        segments: Segments {
+            origin: o,
+            dir: d,
+            start: t0,
+            end: t1.fast_min(limit),
+            active: marched,
+        },
+        floors,
+        reach: *reach,
+    }
+}
+
+/// What is left of a layout march once the floor lanes and the rays from below are answered
+/// ([`layout_pieces_x8`]): the pieces of the rays inside the box (or the parts' bounds) to
+/// march, and each lane's floor `t` and reach for a march that leaves without a hit.
+struct LayoutPieces {
+    segments: Segments,
+    floors: [f32; LANES],
+    reach: [f32; LANES],
+}
+
+impl LayoutPieces {
+    /// The marched lanes' results into `out`: a miss inside is the floor, or nothing.
+    #[inline]
+    fn finish(&self, inside: &MarchX8, out: &mut [MarchResult; LANES]) {
+        let marched = self.segments.active;
         for (i, r) in inside.results.iter().enumerate() {
             if marched & (1 << i) == 0 {
                 continue;
             }
             match r.outcome {
                 // Left the box (or reached the floor's t) without a hit: the floor, or nothing.
-                Outcome::Miss => set_analytic(&mut out[i], floors[i], r.steps, reach[i]),
+                Outcome::Miss => set_analytic(&mut out[i], self.floors[i], r.steps, self.reach[i]),
                 _ => out[i] = *r,
             }
         }
     }
+}
+
+/// [`march_x8_between`] of `s`.
+#[inline]
+fn march_segments<S: Sdf + ?Sized>(sdf: &S, s: &Segments, settings: &MarchSettings) -> MarchX8 {
+    march_x8_between(sdf, s.origin, s.dir, s.start, s.end, s.active, settings)
 }
 
 /// [`march_layout_x8`] for one ray (one lane of a packet: the same latency as a scalar march).

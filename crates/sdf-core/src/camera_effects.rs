@@ -355,17 +355,32 @@ pub fn span_radiance_with<S: crate::Sdf>(
     };
     // Each pixel's sum over its rays in the plain order, the eight pixels in SIMD lanes.
     let mut sum = Vec3x8::splat(Vec3::ZERO);
-    for i in 0..rays_per_pixel {
-        // Ray `i` of the eight pixels, in SIMD lanes from the spiral's point (once for all).
+    // Ray `i` of the eight pixels, in SIMD lanes from the spiral's point (once for all).
+    let lanes_of = |i: u32| {
         let kept = tables.and_then(|t| t.spiral.get(i as usize).copied());
         let spiral = kept.unwrap_or_else(|| vogel_spiral(i, rays_per_pixel));
         let lanes = span.lanes(camera, d, spiral);
-        let rays = lens_x8::rays_of(lanes);
-        let (linear, s) = shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), len, c);
+        (lens_x8::rays_of(lanes), lanes)
+    };
+    let mut add = |(linear, s): ([Vec3; LANES], [u32; LANES])| {
         sum = sum + Vec3x8::from_lanes(&linear);
         for k in 0..len {
             total[k] += s[k];
         }
+    };
+    // Rays `i` and `i + 1` march two packets at once (each lane as alone), summed in order.
+    let mut i = 0;
+    while i + 1 < rays_per_pixel {
+        let ((rays_a, lanes_a), (rays_b, lanes_b)) = (lanes_of(i), lanes_of(i + 1));
+        let [a, b] =
+            shader.radiance2_of_ray_lanes_x8([&rays_a, &rays_b], [&lanes_a, &lanes_b], len, c);
+        add(a);
+        add(b);
+        i += 2;
+    }
+    if i < rays_per_pixel {
+        let (rays, lanes) = lanes_of(i);
+        add(shader.radiance_of_ray_lanes_x8(&rays, Some(&lanes), len, c));
     }
     c.dof_samples += u64::from(rays_per_pixel - 1) * len as u64;
     let n = F8::splat(rays_per_pixel as f32);

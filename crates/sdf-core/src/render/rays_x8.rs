@@ -12,10 +12,10 @@
 use glam::Vec3;
 
 use super::SceneShader;
-use crate::accel::textbook;
+use crate::accel::{march2_layout_lanes_x8, textbook, RayLanes};
 use crate::counters::Counters;
 use crate::march::{MarchResult, Outcome};
-use crate::packet::{Vec3x8, LANES};
+use crate::packet::{Vec3x8, F8, LANES};
 use crate::ray::Ray;
 use crate::sdf::Sdf;
 use crate::shading::packet_of;
@@ -60,6 +60,41 @@ impl<S: Sdf> SceneShader<'_, S> {
             steps[i] = (c.primary_steps - before) as u32;
         }
         (linear, steps)
+    }
+
+    /// [`Self::radiance_of_ray_lanes_x8`] of two packets of rays, each with its lanes: where
+    /// the packet path applies to full packets through the scene's layout, both packets'
+    /// primary rays march at once ([`march2_layout_lanes_x8`], each lane as alone) and each
+    /// is then shaded as alone; otherwise one packet after the other. Either way each
+    /// packet's answer and counts are its own call's, bit for bit.
+    pub fn radiance2_of_ray_lanes_x8(
+        &self,
+        rays: [&[Ray; LANES]; 2],
+        lanes: [&(Vec3x8, Vec3x8); 2],
+        n: usize,
+        c: &mut Counters,
+    ) -> [([Vec3; LANES], [u32; LANES]); 2] {
+        let packets = S::SIMD && !(self.scene.march.relaxation > 1.0) && !textbook();
+        let layout = self.layout().filter(|_| packets && n >= LANES);
+        let Some(layout) = layout else {
+            return [0, 1].map(|k| self.radiance_of_ray_lanes_x8(rays[k], Some(lanes[k]), n, c));
+        };
+        let m = &self.scene.march;
+        let reach = F8::splat(m.max_distance);
+        let ray_lanes = lanes.map(|&(o, d)| RayLanes { o, d, reach });
+        let mut results = [[MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES]; 2];
+        let [ra, rb] = &mut results;
+        let both = [&ray_lanes[0], &ray_lanes[1]];
+        let active = (1u32 << LANES) - 1;
+        march2_layout_lanes_x8(&self.scene.sdf, &layout, both, [active; 2], m, [ra, rb]);
+        let mut out = [([Vec3::ZERO; LANES], [0u32; LANES]); 2];
+        for (k, (linear, steps)) in out.iter_mut().enumerate() {
+            self.radiance_marched_x8((rays[k], *lanes[k]), &results[k], LANES, c, linear);
+            for (s, r) in steps.iter_mut().zip(&results[k]) {
+                *s = r.steps;
+            }
+        }
+        out
     }
 
     /// [`Self::radiance_of_rays_x8`]'s packet path, with each ray's primary march; `None` (and no

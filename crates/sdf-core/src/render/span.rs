@@ -169,6 +169,23 @@ impl<S: Sdf> SceneShader<'_, S> {
             }
             None => *results = march_x8(&scene.sdf, o, d, active, &scene.march).results,
         }
+        self.radiance_marched_x8((rays, (o, d)), results, n, c, linear);
+    }
+
+    /// The part of [`Self::radiance_into_x8`] after the primary march: into `linear`, the
+    /// radiance of the first `n` lanes of `rays` (in SIMD lanes `(o, d)`) from their march
+    /// `results`, which must be what `radiance_into_x8` marches for them.
+    pub(crate) fn radiance_marched_x8(
+        &self,
+        (rays, (o, d)): (&[Ray; LANES], (Vec3x8, Vec3x8)),
+        results: &[MarchResult; LANES],
+        n: usize,
+        c: &mut Counters,
+        linear: &mut [Vec3; LANES],
+    ) {
+        let scene = self.scene;
+        let n = n.clamp(1, LANES);
+        let active = (1u32 << n) - 1;
         let PrimarySurfaces {
             at,
             back,
