@@ -27,10 +27,12 @@ use crate::shadows::{shadow_ray, ShadowRay};
 mod aabb;
 mod checks;
 mod empty;
+mod pair_shadows;
 pub use aabb::Aabb;
 pub(crate) use checks::first_violation;
 pub use checks::{floor_alone_violation, layout_violation, parts_violation, sample_points};
 pub use empty::{empty_space_violation, march_x8_skipping, Ball, EmptySpace};
+pub use pair_shadows::march2_layout_lanes_x8;
 
 static TEXTBOOK: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 

@@ -23,7 +23,7 @@ use wide::{CmpGe, CmpGt, CmpLe, CmpLt};
 
 use super::Aabb;
 use crate::march::{MarchResult, MarchSettings, Outcome};
-use crate::packet::{march_x8_between, MarchX8, Vec3x8, F8, LANES};
+use crate::packet::{march2_x8_between, march_x8_between, MarchX8, Segments, Vec3x8, F8, LANES};
 use crate::sdf::Sdf;
 
 /// A ball: the points within `radius` of `centre`.
@@ -193,89 +193,236 @@ pub fn march_x8_skipping<S: Sdf + ?Sized>(
     active: u32,
     settings: &MarchSettings,
 ) -> MarchX8 {
-    let ends = end.to_array();
-    let mut results: [MarchResult; LANES] =
-        std::array::from_fn(|i| MarchResult::stopped(Outcome::Miss, ends[i], 0, f32::MAX));
-    let mut going = active & ((1 << LANES) - 1);
-    if let Some(core) = &space.core {
-        let (ca, cb, meets) = core.ray_interval_x8(o, d);
-        let through = ca.cmp_lt(cb) & ca.cmp_lt(end) & cb.cmp_gt(start);
-        let blocked = going & meets & through.move_mask() as u32;
-        if blocked != 0 {
-            let at = ca.fast_max(start).to_array();
-            for (i, r) in results.iter_mut().enumerate() {
-                if blocked & (1 << i) != 0 {
-                    *r = MarchResult::stopped(Outcome::Hit, at[i], 0, 0.0);
-                }
-            }
-            going &= !blocked;
+    let segments = Segments {
+        origin: o,
+        dir: d,
+        start,
+        end,
+        active,
+    };
+    let mut m = Skipping::new(space, &segments, settings);
+    for k in 0..PIECES {
+        if let Some((segments, budget)) = m.piece(k) {
+            m.march(sdf, &segments, budget, settings);
         }
     }
-    // Steps each lane has left of its one budget.
-    let mut left = [settings.max_steps; LANES];
-    let mut packet_evals = 0;
-    for (lo, hi) in space.pieces_x8(o, d, start, end) {
-        let mut marched = going & lo.cmp_lt(hi).move_mask() as u32;
+    m.finish()
+}
+
+/// How many pieces [`EmptySpace::pieces_x8`] cuts a segment into.
+const PIECES: usize = 3;
+
+/// The state of [`march_x8_skipping`] between its pieces, so that two packets' pieces can be
+/// marched at once ([`march2_x8_skipping`]).
+struct Skipping {
+    /// The rays.
+    o: Vec3x8,
+    d: Vec3x8,
+    /// Each lane's end of its segment.
+    ends: [f32; LANES],
+    /// The pieces that may hold a surface.
+    pieces: [(F8, F8); PIECES],
+    /// Each lane's result so far.
+    results: [MarchResult; LANES],
+    /// The lanes not stopped yet.
+    going: u32,
+    /// Steps each lane has left of its one budget.
+    left: [u32; LANES],
+    packet_evals: u32,
+}
+
+impl Skipping {
+    /// Before the first piece: the rays through `space.core` answered.
+    #[inline]
+    fn new(space: &EmptySpace, segments: &Segments, settings: &MarchSettings) -> Skipping {
+        let Segments {
+            origin: o,
+            dir: d,
+            start,
+            end,
+            active,
+        } = *segments;
+        let ends = end.to_array();
+        let mut results: [MarchResult; LANES] =
+            std::array::from_fn(|i| MarchResult::stopped(Outcome::Miss, ends[i], 0, f32::MAX));
+        let mut going = active & ((1 << LANES) - 1);
+        if let Some(core) = &space.core {
+            let (ca, cb, meets) = core.ray_interval_x8(o, d);
+            let through = ca.cmp_lt(cb) & ca.cmp_lt(end) & cb.cmp_gt(start);
+            let blocked = going & meets & through.move_mask() as u32;
+            if blocked != 0 {
+                let at = ca.fast_max(start).to_array();
+                for (i, r) in results.iter_mut().enumerate() {
+                    if blocked & (1 << i) != 0 {
+                        *r = MarchResult::stopped(Outcome::Hit, at[i], 0, 0.0);
+                    }
+                }
+                going &= !blocked;
+            }
+        }
+        Skipping {
+            o,
+            d,
+            ends,
+            pieces: space.pieces_x8(o, d, start, end),
+            results,
+            going,
+            left: [settings.max_steps; LANES],
+            packet_evals: 0,
+        }
+    }
+
+    /// Piece `k`'s march: its segments and the budget to march them with (the most any of
+    /// its lanes has left); `None` when no lane crosses it. A lane out of steps with the
+    /// piece still to cross stops where it is.
+    #[inline]
+    fn piece(&mut self, k: usize) -> Option<(Segments, u32)> {
+        let (lo, hi) = self.pieces[k];
+        let mut marched = self.going & lo.cmp_lt(hi).move_mask() as u32;
         let los = lo.to_array();
-        for (i, r) in results.iter_mut().enumerate() {
-            if marched & (1 << i) != 0 && left[i] == 0 {
+        for (i, r) in self.results.iter_mut().enumerate() {
+            if marched & (1 << i) != 0 && self.left[i] == 0 {
                 // Out of steps with a piece still to cross: it stops where it is.
                 *r = MarchResult::stopped(Outcome::StepLimit, los[i], r.steps, r.distance);
-                (marched, going) = (marched & !(1 << i), going & !(1 << i));
+                marched &= !(1 << i);
+                self.going &= !(1 << i);
             }
         }
         if marched == 0 {
-            continue;
+            return None;
         }
         let budget = (0..LANES)
             .filter(|i| marched & (1 << i) != 0)
-            .map(|i| left[i])
+            .map(|i| self.left[i])
             .max()
             .unwrap_or(0);
-        let piece_settings = MarchSettings {
+        let segments = Segments {
+            origin: self.o,
+            dir: self.d,
+            start: lo,
+            end: hi,
+            active: marched,
+        };
+        Some((segments, budget))
+    }
+
+    /// March `segments` (one of [`Self::piece`]'s) alone with `budget` steps, and take it.
+    #[inline]
+    fn march<S: Sdf + ?Sized>(
+        &mut self,
+        sdf: &S,
+        s: &Segments,
+        budget: u32,
+        settings: &MarchSettings,
+    ) {
+        let alone = MarchSettings {
             max_steps: budget,
             ..*settings
         };
-        let piece = march_x8_between(sdf, o, d, lo, hi, marched, &piece_settings);
-        packet_evals += piece.packet_evals;
+        let piece = march_x8_between(sdf, s.origin, s.dir, s.start, s.end, s.active, &alone);
+        self.take(sdf, s, &piece, settings);
+    }
+
+    /// Take the march `piece` of `segments` (one of [`Self::piece`]'s, with its budget or
+    /// more): a lane that went past its own budget is marched again alone.
+    #[inline]
+    #[allow(clippy::needless_range_loop)]
+    fn take<S: Sdf + ?Sized>(
+        &mut self,
+        sdf: &S,
+        segments: &Segments,
+        piece: &MarchX8,
+        settings: &MarchSettings,
+    ) {
+        let (o, d, lo, hi, marched) = (
+            self.o,
+            self.d,
+            segments.start,
+            segments.end,
+            segments.active,
+        );
+        self.packet_evals += piece.packet_evals;
         let mut found = piece.results;
         for i in 0..LANES {
-            if marched & (1 << i) != 0 && found[i].steps > left[i] {
+            if marched & (1 << i) != 0 && found[i].steps > self.left[i] {
                 // This lane went past its own budget in the shared march: march it again,
                 // alone, with what it has left (rare: a lane's answer depends on its ray only).
                 let alone = MarchSettings {
-                    max_steps: left[i],
+                    max_steps: self.left[i],
                     ..*settings
                 };
                 let again = march_x8_between(sdf, o, d, lo, hi, 1 << i, &alone);
-                packet_evals += again.packet_evals;
+                self.packet_evals += again.packet_evals;
                 found[i] = again.results[i];
             }
         }
-        for (i, (r, p)) in results.iter_mut().zip(&found).enumerate() {
+        for (i, (r, p)) in self.results.iter_mut().zip(&found).enumerate() {
             if marched & (1 << i) == 0 {
                 continue;
             }
             let (steps, evals) = (r.steps + p.steps, r.evals + p.evals);
-            left[i] -= p.steps;
+            self.left[i] -= p.steps;
             *r = *p;
             r.steps = steps;
             r.evals = evals;
             if p.outcome != Outcome::Miss {
-                going &= !(1 << i);
+                self.going &= !(1 << i);
             }
         }
     }
-    // A ray that passed every piece: a miss at the end of its segment.
-    for (i, r) in results.iter_mut().enumerate() {
-        if going & (1 << i) != 0 && r.outcome == Outcome::Miss {
-            r.t = ends[i];
+
+    /// The results: a ray that passed every piece is a miss at the end of its segment.
+    #[inline]
+    fn finish(mut self) -> MarchX8 {
+        for (i, r) in self.results.iter_mut().enumerate() {
+            if self.going & (1 << i) != 0 && r.outcome == Outcome::Miss {
+                r.t = self.ends[i];
+            }
+        }
+        MarchX8 {
+            results: self.results,
+            packet_evals: self.packet_evals,
         }
     }
-    MarchX8 {
-        results,
-        packet_evals,
+}
+
+/// [`march_x8_skipping`] of two packets (`segments` with their own `start ..= end` and lanes)
+/// at once, each lane's result bit for bit that of its packet's own call: piece by piece,
+/// where both packets have lanes crossing the piece, the two marches take their steps in turn
+/// ([`march2_x8_between`], with the larger of the two budgets: a lane that goes past its own
+/// is marched again alone, as [`march_x8_skipping`] does with the lanes of one packet).
+/// `packet_evals` may differ from the single calls' (the shared budget).
+#[must_use]
+pub fn march2_x8_skipping<S: Sdf + ?Sized>(
+    sdf: &S,
+    space: &EmptySpace,
+    segments: [&Segments; 2],
+    settings: &MarchSettings,
+) -> [MarchX8; 2] {
+    let new = |s: &Segments| Skipping::new(space, s, settings);
+    let (mut a, mut b) = (new(segments[0]), new(segments[1]));
+    for k in 0..PIECES {
+        let (a, b) = (&mut a, &mut b);
+        match (a.piece(k), b.piece(k)) {
+            (Some((sa, ba)), Some((sb, bb))) => {
+                let both = MarchSettings {
+                    max_steps: ba.max(bb),
+                    ..*settings
+                };
+                let [pa, pb] = march2_x8_between(sdf, &sa, &sb, &both);
+                a.take(sdf, &sa, &pa, settings);
+                b.take(sdf, &sb, &pb, settings);
+            }
+            (pa, pb) => {
+                for (m, p) in [(a, pa), (b, pb)] {
+                    if let Some((s, budget)) = p {
+                        m.march(sdf, &s, budget, settings);
+                    }
+                }
+            }
+        }
     }
+    [a.finish(), b.finish()]
 }
 
 /// Look for a point that breaks `space` as a claim about `sdf`: sample `n` points of its room

@@ -90,7 +90,6 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// One bounce of `paths`, their marches `paths.r` done: what each lane found, the
     /// surfaces' light and the next rays (`radiance_from`'s loop body, lane by lane). The
     /// first bounce's normals and materials may be given.
-    #[allow(clippy::needless_range_loop)]
     fn bounce(
         &self,
         depth: u32,
@@ -99,6 +98,29 @@ impl<S: Sdf> SceneShader<'_, S> {
         first_materials: Option<[u16; LANES]>,
         c: &mut Counters,
     ) {
+        let mut hits = Surfaces::default();
+        if self.surfaces(depth, paths, first_normals, first_materials, &mut hits, c) {
+            if self.plan.shadow_lights() > 0 {
+                let (p, n, t) = (&hits.points, &hits.normals, &hits.terms);
+                self.packet_shadows(p, n, t, paths.live, &mut hits.answers, c);
+            }
+            self.shade_surfaces(depth, paths, &hits, c);
+        }
+    }
+
+    /// The first part of [`Self::bounce`]: what each lane's march found (the ends of paths
+    /// counted and coloured), and the surfaces to shade into `hits` with their light terms,
+    /// their shadow answers still all 1; false when no lane hit one.
+    #[allow(clippy::needless_range_loop)]
+    fn surfaces(
+        &self,
+        depth: u32,
+        paths: &mut Paths,
+        first_normals: Option<[Vec3; LANES]>,
+        first_materials: Option<[u16; LANES]>,
+        hits: &mut Surfaces,
+        c: &mut Counters,
+    ) -> bool {
         let scene = self.scene;
         let e = &scene.effects;
         let Paths {
@@ -139,36 +161,65 @@ impl<S: Sdf> SceneShader<'_, S> {
         }
         *live = surface;
         if *live == 0 {
-            return;
+            return false;
         }
         // The surface points, their materials and normals, eight at once.
-        let points: [Vec3; LANES] = std::array::from_fn(|i| ray[i].at(r[i].t));
-        let views: [Vec3; LANES] = std::array::from_fn(|i| -ray[i].dir);
-        let at = Vec3x8::from_lanes(&points);
-        let ids = match (depth, first_materials) {
+        hits.points = std::array::from_fn(|i| ray[i].at(r[i].t));
+        hits.views = std::array::from_fn(|i| -ray[i].dir);
+        let at = Vec3x8::from_lanes(&hits.points);
+        hits.ids = match (depth, first_materials) {
             (0, Some(m)) => m,
             _ => scene.sdf.material_x8(at),
         };
-        let normals = match (depth, first_normals) {
+        hits.normals = match (depth, first_normals) {
             (0, Some(n)) => n,
             _ => {
-                let back = Vec3x8::from_lanes(&views);
+                let back = Vec3x8::from_lanes(&hits.views);
                 normal_x8(&scene.sdf, at, scene.normals, DEFAULT_NORMAL_STEP, back).to_lanes()
             }
         };
         let surface_evals = 1 + u64::from(scene.normals.evals());
-        let hits = u64::from(live.count_ones());
-        c.sdf_evals += surface_evals * hits;
+        let count = u64::from(live.count_ones());
+        c.sdf_evals += surface_evals * count;
         if depth > 0 {
-            c.reflection_evals += surface_evals * hits;
+            c.reflection_evals += surface_evals * count;
         }
-        // The direct light: terms in lanes, every shadow ray of a light in one packet.
-        let mut terms = [LightTerms::default(); LANES];
-        self.light_terms_x8(&points, &normals, &views, &ids, &mut terms);
-        let mut answers = [[1.0_f32; MAX_LIGHTS]; LANES];
-        if self.plan.shadow_lights() > 0 {
-            self.packet_shadows(&points, &normals, &terms, *live, &mut answers, c);
-        }
+        // The direct light's terms in lanes.
+        let Surfaces {
+            points,
+            views,
+            ids,
+            normals,
+            terms,
+            answers,
+        } = hits;
+        *terms = [LightTerms::default(); LANES];
+        self.light_terms_x8(points, normals, views, ids, terms);
+        *answers = [[1.0_f32; MAX_LIGHTS]; LANES];
+        true
+    }
+
+    /// The last part of [`Self::bounce`]: each surface's light with its shadow answers, and
+    /// the next rays.
+    #[allow(clippy::needless_range_loop)]
+    fn shade_surfaces(&self, depth: u32, paths: &mut Paths, hits: &Surfaces, c: &mut Counters) {
+        let scene = self.scene;
+        let e = &scene.effects;
+        let Paths {
+            colour,
+            throughput,
+            ray,
+            live,
+            r,
+        } = paths;
+        let Surfaces {
+            points,
+            views,
+            ids,
+            normals,
+            terms,
+            answers,
+        } = hits;
         for i in 0..LANES {
             if *live & (1 << i) == 0 {
                 continue;
@@ -205,6 +256,24 @@ impl<S: Sdf> SceneShader<'_, S> {
             };
         }
     }
+}
+
+/// The surfaces a bounce's marches found, between [`SceneShader::surfaces`] and
+/// [`SceneShader::shade_surfaces`]: the shadow rays are asked from here.
+#[derive(Default)]
+struct Surfaces {
+    /// The surface points.
+    points: [Vec3; LANES],
+    /// The directions back toward where the rays came from.
+    views: [Vec3; LANES],
+    /// The materials there.
+    ids: [u16; LANES],
+    /// The normals there.
+    normals: [Vec3; LANES],
+    /// The light terms.
+    terms: [LightTerms; LANES],
+    /// Each lane's visibility of each light (1 until the shadow rays answer).
+    answers: [[f32; MAX_LIGHTS]; LANES],
 }
 
 /// The paths of a span's pixels between two bounces: what [`SceneShader::bounce`] carries.

@@ -10,12 +10,15 @@
 use glam::Vec3;
 use wide::CmpLt;
 
-use super::Paths;
+use super::{Paths, Surfaces};
 use crate::counters::Counters;
 use crate::march::{MarchResult, Outcome};
-use crate::packet::{march2_x8_between, MarchX8, Segments, F8, LANES};
+use crate::packet::{
+    hard_shadows2_lanes_x8, march2_x8_between, MarchX8, Segments, ShadowLanes, Vec3x8, F8, LANES,
+};
 use crate::ray::Ray;
 use crate::render::SceneShader;
+use crate::scene::Shadows;
 use crate::sdf::Sdf;
 use crate::shading::packet_of;
 
@@ -57,13 +60,78 @@ impl<S: Sdf> SceneShader<'_, S> {
                     _ => [a.r, b.r] = self.trace2_x8([(&a.ray, a.live), (&b.ray, b.live)]),
                 }
             }
-            for (p, s) in paths.iter_mut().zip(&spans) {
-                if p.live != 0 {
-                    self.bounce(depth, p, s.normals, s.materials, c);
+            let [a, b] = &mut paths;
+            let mut hits: [Surfaces; 2] = Default::default();
+            let [ha, hb] = &mut hits;
+            let mut found = |p: &mut Paths, s: &SpanHits<'_>, h: &mut Surfaces| {
+                p.live != 0 && self.surfaces(depth, p, s.normals, s.materials, h, c)
+            };
+            let (fa, fb) = (found(a, &spans[0], ha), found(b, &spans[1], hb));
+            if self.plan.shadow_lights() > 0 {
+                let pair = [
+                    (fa.then_some(&mut *ha), a.live),
+                    (fb.then_some(&mut *hb), b.live),
+                ];
+                self.packet_shadows2(pair, c);
+            }
+            for (p, h, f) in [(a, &*ha, fa), (b, &*hb, fb)] {
+                if f {
+                    self.shade_surfaces(depth, p, h, c);
                 }
             }
         }
         paths.map(|p| p.colour)
+    }
+
+    /// [`Self::packet_shadows`] of two spans' surfaces (with their live lanes), the answers
+    /// into each one's `answers`: where every light that casts a shadow casts a hard one
+    /// through the scene's layout, both spans' shadow rays of a light are marched at once
+    /// ([`hard_shadows2_lanes_x8`]); otherwise span by span.
+    fn packet_shadows2(&self, spans: [(Option<&mut Surfaces>, u32); 2], c: &mut Counters) {
+        let lights = 0..self.plan.lights;
+        let hard = lights
+            .clone()
+            .all(|l| matches!(self.plan.shadows[l], Shadows::Hard | Shadows::None));
+        let [(Some(a), la), (Some(b), lb)] = spans else {
+            for (h, live) in spans {
+                if let Some(h) = h {
+                    self.packet_shadows(&h.points, &h.normals, &h.terms, live, &mut h.answers, c);
+                }
+            }
+            return;
+        };
+        let layout = self.layout();
+        let (Some(layout), true) = (layout, hard) else {
+            for (h, live) in [(a, la), (b, lb)] {
+                self.packet_shadows(&h.points, &h.normals, &h.terms, live, &mut h.answers, c);
+            }
+            return;
+        };
+        let scene = self.scene;
+        let m = &scene.march;
+        for light in lights.filter(|&l| self.plan.shadows[l].casts()) {
+            let lanes = [(&*a, la), (&*b, lb)].map(|(h, live)| {
+                let p = Vec3x8::from_lanes(&h.points);
+                let n = Vec3x8::from_lanes(&h.normals);
+                let asked = (0..LANES)
+                    .filter(|&i| live & (1 << i) != 0 && h.terms[i].lit & (1 << light) != 0)
+                    .fold(0u32, |a, i| a | 1 << i);
+                let dir = Vec3x8::from_lanes(&std::array::from_fn(|i| h.terms[i].dir[light]));
+                let far = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
+                    h.terms[i].distance[light].min(m.max_distance)
+                }));
+                ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far)
+            });
+            let rays = hard_shadows2_lanes_x8(&scene.sdf, &layout, [&lanes[0], &lanes[1]], m);
+            for (h, rays) in [(&mut *a, &rays[0]), (&mut *b, &rays[1])] {
+                for (i, r) in rays.iter().enumerate() {
+                    if let Some(r) = r {
+                        r.record(c);
+                        h.answers[i][light] = r.visibility;
+                    }
+                }
+            }
+        }
     }
 
     /// [`Self::trace_x8`] of two packets (rays, live lanes), marched at once where the march
