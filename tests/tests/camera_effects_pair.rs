@@ -48,7 +48,8 @@ fn assert_pair_is_each_alone(
 ) {
     let junk = result(Outcome::Hit, -7.0, 99);
     let (mut a, mut b) = ([junk; LANES], [junk; LANES]);
-    march2_layout_lanes_x8(sdf, layout, lanes, active, settings, [&mut a, &mut b]);
+    let pair = [(lanes[0], active[0]), (lanes[1], active[1])];
+    march2_layout_lanes_x8(sdf, layout, None, pair, settings, [&mut a, &mut b]);
     for (k, got) in [a, b].iter().enumerate() {
         let mut want = [result(Outcome::StepLimit, 1.0, 1); LANES];
         march_layout_lanes_x8(sdf, layout, None, lanes[k], active[k], settings, &mut want);

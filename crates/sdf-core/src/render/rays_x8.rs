@@ -84,9 +84,9 @@ impl<S: Sdf> SceneShader<'_, S> {
         let ray_lanes = lanes.map(|&(o, d)| RayLanes { o, d, reach });
         let mut results = [[MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES]; 2];
         let [ra, rb] = &mut results;
-        let both = [&ray_lanes[0], &ray_lanes[1]];
         let active = (1u32 << LANES) - 1;
-        march2_layout_lanes_x8(&self.scene.sdf, &layout, both, [active; 2], m, [ra, rb]);
+        let both = [(&ray_lanes[0], active), (&ray_lanes[1], active)];
+        march2_layout_lanes_x8(&self.scene.sdf, &layout, None, both, m, [ra, rb]);
         let mut out = [([Vec3::ZERO; LANES], [0u32; LANES]); 2];
         for (k, (linear, steps)) in out.iter_mut().enumerate() {
             self.radiance_marched_x8((rays[k], *lanes[k]), &results[k], LANES, c, linear);
