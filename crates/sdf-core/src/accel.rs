@@ -16,8 +16,8 @@
 //!
 //! Split by concern: the box and its slab tests (`aabb.rs`), the parts' intervals and the
 //! floor claims (`parts.rs`), the empty space shadow rays skip (`empty.rs`), two packets at
-//! once (`pair.rs`) and the sampling checks of every claim (`checks.rs`); the layout marches
-//! are here.
+//! once (`pair.rs`), shadow rays' answers in lanes (`blocked.rs`) and the sampling checks of
+//! every claim (`checks.rs`); the layout marches are here.
 
 use glam::Vec3;
 use wide::{CmpGe, CmpLt};
@@ -29,11 +29,13 @@ use crate::sdf::Sdf;
 use crate::shadows::{shadow_ray, ShadowRay};
 
 mod aabb;
+mod blocked;
 mod checks;
 mod empty;
 mod pair;
 mod parts;
 pub use aabb::Aabb;
+pub use blocked::{march2_layout_blocked_x8, march_layout_blocked_x8, Blocked};
 pub(crate) use checks::first_violation;
 pub use checks::{floor_alone_violation, layout_violation, parts_violation, sample_points};
 pub use empty::{empty_space_violation, march_x8_skipping, Ball, EmptySpace};
@@ -218,17 +220,76 @@ fn layout_pieces_x8<S: Sdf + ?Sized>(
     settings: &MarchSettings,
     out: &mut [MarchResult; LANES],
 ) -> LayoutPieces {
+    let split = layout_split_x8(sdf, layout, lanes, active);
+    let reach = &lanes.reach.to_array();
+    *out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
+    let floors = split.t_floor.to_array();
+    let marched = split.segments.active;
+    for i in 0..LANES {
+        if split.active & (1 << i) == 0 || marched & (1 << i) != 0 {
+            continue;
+        }
+        if split.below & (1 << i) != 0 {
+            out[i] = march_below(sdf, lanes, i, settings);
+        } else {
+            set_analytic(&mut out[i], floors[i], 0, reach[i]);
+        }
+    }
+    LayoutPieces {
+        segments: split.segments,
+        floors,
+        reach: *reach,
+    }
+}
+
+/// The plain march of lane `i` of `lanes` (its origin is below the floor), with the lane's
+/// reach as its maximum distance.
+#[inline]
+fn march_below<S: Sdf + ?Sized>(
+    sdf: &S,
+    lanes: &RayLanes,
+    i: usize,
+    settings: &MarchSettings,
+) -> MarchResult {
+    let ray = Ray {
+        origin: lanes.o.to_lanes()[i],
+        dir: lanes.d.to_lanes()[i],
+    };
+    let lane = MarchSettings {
+        max_distance: lanes.reach.to_array()[i],
+        ..*settings
+    };
+    march_plain(sdf, &ray, &lane)
+}
+
+/// A layout march's decisions in lanes ([`layout_split_x8`]): which lanes march inside the
+/// box (and over which pieces), which start below the floor, and where each meets the floor.
+struct LayoutSplit {
+    /// The pieces inside the box (or the parts' bounds) to march; `active`: the lanes marched.
+    segments: Segments,
+    /// Where each ray meets the floor (`+inf` where it does not).
+    t_floor: F8,
+    /// The lanes of `active` that start below the floor (marched the plain way).
+    below: u32,
+    /// The lanes asked for; those neither marched nor below are answered by the floor alone.
+    active: u32,
+}
+
+/// The decisions of [`layout_pieces_x8`], all in lanes and nothing written: the floor's `t`,
+/// the rays that start below it, the parts' slab tests (culled by their bounds) and the
+/// pieces left to march.
+#[inline]
+fn layout_split_x8<S: Sdf + ?Sized>(
+    sdf: &S,
+    layout: &Layout,
+    lanes: &RayLanes,
+    active: u32,
+) -> LayoutSplit {
     let RayLanes {
         o,
         d,
         reach: reach_x8,
     } = *lanes;
-    let reach = &reach_x8.to_array();
-    let lane_settings = |i: usize| MarchSettings {
-        max_distance: reach[i],
-        ..*settings
-    };
-    *out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let inf = F8::splat(f32::INFINITY);
     // Where each ray meets the floor; rays that start below it march the plain way.
     let (t_floor, below) = match layout.floor {
@@ -248,22 +309,7 @@ fn layout_pieces_x8<S: Sdf + ?Sized>(
     };
     let enters = through & t0.cmp_lt(limit).move_mask() as u32;
     let marched = active & enters & !below;
-    let floors = t_floor.to_array();
-    for i in 0..LANES {
-        if active & (1 << i) == 0 || marched & (1 << i) != 0 {
-            continue;
-        }
-        if below & (1 << i) != 0 {
-            let ray = Ray {
-                origin: o.to_lanes()[i],
-                dir: d.to_lanes()[i],
-            };
-            out[i] = march_plain(sdf, &ray, &lane_settings(i));
-        } else {
-            set_analytic(&mut out[i], floors[i], 0, reach[i]);
-        }
-    }
-    LayoutPieces {
+    LayoutSplit {
         segments: Segments {
             origin: o,
             dir: d,
@@ -271,8 +317,9 @@ fn layout_pieces_x8<S: Sdf + ?Sized>(
             end: t1.fast_min(limit),
             active: marched,
         },
-        floors,
-        reach: *reach,
+        t_floor,
+        below: below & active & !marched,
+        active,
     }
 }
 

@@ -13,7 +13,9 @@ use wide::{CmpEq, CmpGt, CmpLt};
 
 use crate::shadows::{ShadowRay, SHADOW_OFFSET_FACTOR};
 
+mod lanes;
 mod soft;
+pub use lanes::{hard_visibility2_lanes_x8, hard_visibility_lanes_x8, HardVisibility};
 pub use soft::{soft_shadows_lanes_x8, soft_shadows_x8};
 
 /// A shadow ray to trace: from `origin` toward a light in direction `dir`, `distance` away
@@ -212,6 +214,35 @@ fn starts_x8(
     fallback: f32,
     out: &mut [Option<ShadowRay>; LANES],
 ) -> Option<(u32, Vec3x8, Vec3x8, F8)> {
+    let s = start_lanes_x8(queries, fallback)?;
+    for (i, slot) in out.iter_mut().enumerate() {
+        if s.asked & (1 << i) != 0 && s.marches & (1 << i) == 0 {
+            *slot = Some(if s.valid & (1 << i) == 0 {
+                ShadowRay {
+                    outcome: Outcome::Invalid,
+                    ..ShadowRay::LIT
+                }
+            } else {
+                ShadowRay::LIT
+            });
+        }
+    }
+    s.rays
+}
+
+/// [`starts_x8`] in lanes: which queries are asked, valid and marched, and the marched rays
+/// (`None` where no lane marches). A lane asked but not marched is answered `LIT` (with an
+/// `Invalid` outcome where it is not valid): visibility 1, no evaluation.
+struct StartLanes {
+    asked: u32,
+    valid: u32,
+    marches: u32,
+    rays: Option<(u32, Vec3x8, Vec3x8, F8)>,
+}
+
+/// [`StartLanes`] of `queries`; `None` when no lane is asked.
+#[inline]
+fn start_lanes_x8(queries: &ShadowLanes, fallback: f32) -> Option<StartLanes> {
     let asked = queries.asked & ((1 << LANES) - 1);
     if asked == 0 {
         return None;
@@ -233,30 +264,23 @@ fn starts_x8(
     let reach = given.blend(distance, F8::splat(fallback));
     let marches = valid & reach.cmp_gt(zero);
     let (valid, marches) = (valid.move_mask() as u32, marches.move_mask() as u32);
-    for (i, slot) in out.iter_mut().enumerate() {
-        if asked & (1 << i) != 0 && marches & (1 << i) == 0 {
-            *slot = Some(if valid & (1 << i) == 0 {
-                ShadowRay {
-                    outcome: Outcome::Invalid,
-                    ..ShadowRay::LIT
-                }
-            } else {
-                ShadowRay::LIT
-            });
-        }
-    }
     let live = asked & marches;
-    if live == 0 {
-        return None;
-    }
-    let d = Vec3x8 {
-        x: dir.x / len,
-        y: dir.y / len,
-        z: dir.z / len,
-    };
-    let (mut o, mut d, mut reach) = (o, d, reach);
-    follow_live(live, &mut o, &mut d, &mut reach);
-    Some((live, o, d, reach))
+    let rays = (live != 0).then(|| {
+        let d = Vec3x8 {
+            x: dir.x / len,
+            y: dir.y / len,
+            z: dir.z / len,
+        };
+        let (mut o, mut d, mut reach) = (o, d, reach);
+        follow_live(live, &mut o, &mut d, &mut reach);
+        (live, o, d, reach)
+    });
+    Some(StartLanes {
+        asked,
+        valid,
+        marches,
+        rays,
+    })
 }
 
 /// Point the lanes outside `live` (not zero) at the first live lane's ray and position, so

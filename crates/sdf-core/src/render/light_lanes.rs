@@ -12,7 +12,10 @@ use super::{LightTerms, RenderPlan, SceneShader};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
 use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
-use crate::packet::{hard_shadows_lanes_x8, soft_shadows_lanes_x8, ShadowLanes, Vec3x8, F8, LANES};
+use crate::packet::{
+    hard_shadows_lanes_x8, hard_visibility_lanes_x8, soft_shadows_lanes_x8, ShadowLanes, Vec3x8,
+    F8, LANES,
+};
 use crate::scene::{LightKind, Material, ShadingModel, Shadows, Sky, MAX_LIGHTS};
 use crate::sdf::Sdf;
 use crate::shadows::{Penumbra, SoftShadowSettings};
@@ -181,10 +184,8 @@ impl<S: Sdf> SceneShader<'_, S> {
             if reaches == 0 {
                 continue;
             }
-            let vis = match self.shadow_lanes_x8(l, p, n, reaches, light.dir, light.distance, c) {
-                Some((_, vis)) => F8::from(vis),
-                None => F8::ONE,
-            };
+            let vis = self.shadow_visibility_x8(l, p, n, reaches, light.dir, light.distance, c);
+            let vis = vis.unwrap_or(F8::ONE);
             sum = add_where(lane_mask(reaches), sum, light.term, vis);
         }
         sum
@@ -376,9 +377,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         }
         let scene = self.scene;
         let m = &scene.march;
-        // `distance.min(max_distance)` per lane (`f32::min`: a NaN distance gives the reach).
-        let far = F8::from(distance.to_array().map(|d| d.min(m.max_distance)));
-        let lane = ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far);
+        let lane = self.shadow_query_lanes(p, n, asked, dir, distance);
         let (sdf, steps) = (&scene.sdf, scene.effects.shadow_steps);
         let rules = SoftShadowSettings::default();
         let rays = match mode {
@@ -400,6 +399,51 @@ impl<S: Sdf> SceneShader<'_, S> {
             }
         }
         Some((answered, vis))
+    }
+
+    /// [`Self::shadow_lanes_x8`]'s visibilities in lanes (1 in the lanes not answered), the
+    /// rays counted: hard shadows answered in lanes ([`hard_visibility_lanes_x8`], the same
+    /// bits and counts), soft ones through `shadow_lanes_x8`.
+    #[allow(clippy::too_many_arguments)]
+    fn shadow_visibility_x8(
+        &self,
+        light: usize,
+        p: Vec3x8,
+        n: Vec3x8,
+        asked: u32,
+        dir: Vec3x8,
+        distance: F8,
+        c: &mut Counters,
+    ) -> Option<F8> {
+        if self.plan.shadows[light] != Shadows::Hard {
+            let answers = self.shadow_lanes_x8(light, p, n, asked, dir, distance, c);
+            return answers.map(|(_, vis)| F8::from(vis));
+        }
+        if asked == 0 {
+            return None;
+        }
+        let lane = self.shadow_query_lanes(p, n, asked, dir, distance);
+        let (sdf, m) = (&self.scene.sdf, &self.scene.march);
+        let answers = hard_visibility_lanes_x8(sdf, self.layout().as_ref(), &lane, m);
+        answers.record(c);
+        Some(answers.visibility)
+    }
+
+    /// The shadow queries of the `asked` lanes' surface points `p` (normals `n`) toward
+    /// `dir`, `distance` away, in lanes (`shadow_query` lane-wise).
+    #[inline]
+    fn shadow_query_lanes(
+        &self,
+        p: Vec3x8,
+        n: Vec3x8,
+        asked: u32,
+        dir: Vec3x8,
+        distance: F8,
+    ) -> ShadowLanes {
+        let m = &self.scene.march;
+        // `distance.min(max_distance)` per lane (`f32::min`: a NaN distance gives the reach).
+        let far = F8::from(distance.to_array().map(|d| d.min(m.max_distance)));
+        ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far)
     }
 }
 
