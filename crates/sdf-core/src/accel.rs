@@ -208,9 +208,10 @@ pub fn march_layout_lanes_x8<S: Sdf + ?Sized>(
     }
 }
 
-/// The part of [`march_layout_lanes_x8`] before the march inside the box: every lane of
-/// `out` reset, the inactive lanes left so, the floor lanes answered analytically and the rays
-/// that start below the floor marched the plain way; what is left to march is returned.
+/// The part of [`march_layout_lanes_x8`] before the march inside the box: the inactive lanes
+/// of `out` reset, the floor lanes answered analytically and the rays that start below the
+/// floor marched the plain way; what is left to march is returned (its lanes of `out` are
+/// written by [`LayoutPieces::finish`], which must follow where any lane is left).
 #[inline]
 fn layout_pieces_x8<S: Sdf + ?Sized>(
     sdf: &S,
@@ -222,17 +223,22 @@ fn layout_pieces_x8<S: Sdf + ?Sized>(
 ) -> LayoutPieces {
     let split = layout_split_x8(sdf, layout, lanes, active);
     let reach = &lanes.reach.to_array();
-    *out = [MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX); LANES];
     let floors = split.t_floor.to_array();
+    // Each lane written once: the marched lanes by `LayoutPieces::finish` (it writes every
+    // one of them), the others here (not reset first and then answered).
     let marched = split.segments.active;
-    for i in 0..LANES {
-        if split.active & (1 << i) == 0 || marched & (1 << i) != 0 {
+    let idle = MarchResult::stopped(Outcome::Miss, settings.max_distance, 0, f32::MAX);
+    for (i, r) in out.iter_mut().enumerate() {
+        let bit = 1 << i;
+        if marched & bit != 0 {
             continue;
         }
-        if split.below & (1 << i) != 0 {
-            out[i] = march_below(sdf, lanes, i, settings);
+        if split.active & bit == 0 {
+            *r = idle;
+        } else if split.below & bit != 0 {
+            *r = march_below(sdf, lanes, i, settings);
         } else {
-            set_analytic(&mut out[i], floors[i], 0, reach[i]);
+            set_analytic(r, floors[i], 0, reach[i]);
         }
     }
     LayoutPieces {

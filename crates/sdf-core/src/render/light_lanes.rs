@@ -33,7 +33,9 @@ pub(super) struct TermLanes<'m> {
     shiny: u32,
     /// `shiny` as a lane mask.
     shiny_mask: F8,
-    pbr: Option<CookTorranceLanes>,
+    /// Cook-Torrance's constants, borrowed ([`SceneShader::pbr_lanes`] owned by the caller:
+    /// built into `TermLanes` they were copied whole, a `memcpy` per span).
+    pbr: Option<&'m CookTorranceLanes>,
     mats: &'m [&'m Material; LANES],
 }
 
@@ -129,7 +131,8 @@ impl<S: Sdf> SceneShader<'_, S> {
             Vec3x8::from_lanes(normals),
             Vec3x8::from_lanes(views),
         );
-        let lanes = self.term_lanes(p, n, v, ids, mats, u32::MAX);
+        let pbr = self.pbr_lanes(n, v, mats);
+        let lanes = self.term_lanes(p, n, v, ids, mats, u32::MAX, pbr.as_ref());
         let ambient = self.ambient_x8(&lanes).to_lanes();
         for (t, &a) in out.iter_mut().zip(&ambient) {
             *t = LightTerms {
@@ -171,7 +174,8 @@ impl<S: Sdf> SceneShader<'_, S> {
         occlusion: Option<&[f32; LANES]>,
         c: &mut Counters,
     ) -> Vec3x8 {
-        let lanes = self.term_lanes(p, n, v, ids, mats, lit);
+        let pbr = self.pbr_lanes(n, v, mats);
+        let lanes = self.term_lanes(p, n, v, ids, mats, lit, pbr.as_ref());
         let mut sum = self.ambient_x8(&lanes);
         if let Some(occ) = occlusion {
             sum = sum * F8::from(*occ);
@@ -191,8 +195,25 @@ impl<S: Sdf> SceneShader<'_, S> {
         sum
     }
 
+    /// Cook-Torrance's constants of eight points (normals `n`, views `v`) where the scene
+    /// shades with it, for [`Self::term_lanes`].
+    #[inline(always)]
+    fn pbr_lanes(
+        &self,
+        n: Vec3x8,
+        v: Vec3x8,
+        mats: &[&Material; LANES],
+    ) -> Option<CookTorranceLanes> {
+        (self.scene.effects.shading == ShadingModel::Pbr).then(|| {
+            let albedos = mats.each_ref().map(|m| m.albedo);
+            let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
+            CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
+        })
+    }
+
     /// The shared parts of eight points' light terms, for the lanes in `wanted` (the others'
-    /// highlights are left out: their terms are not used).
+    /// highlights are left out: their terms are not used), with `pbr` ([`Self::pbr_lanes`]).
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn term_lanes<'m>(
         &self,
@@ -202,6 +223,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         ids: &[u16; LANES],
         mats: &'m [&'m Material; LANES],
         wanted: u32,
+        pbr: Option<&'m CookTorranceLanes>,
     ) -> TermLanes<'m> {
         let e = &self.scene.effects;
         let blinn_phong = e.shading == ShadingModel::BlinnPhong;
@@ -227,11 +249,6 @@ impl<S: Sdf> SceneShader<'_, S> {
                 bits,
             )
         };
-        let pbr = (e.shading == ShadingModel::Pbr).then(|| {
-            let albedos = mats.each_ref().map(|m| m.albedo);
-            let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
-            CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
-        });
         TermLanes {
             p,
             n,
@@ -290,7 +307,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         let n_dot_l = n.dot(dir);
         let lambert = saturate(n_dot_l);
         let diffuse = albedo * lambert;
-        let f = if let Some(pbr) = &lanes.pbr {
+        let f = if let Some(pbr) = lanes.pbr {
             pbr.eval(dir)
         } else if lanes.shiny != 0 {
             // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
