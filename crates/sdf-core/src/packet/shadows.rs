@@ -288,6 +288,10 @@ fn start_lanes_x8(queries: &ShadowLanes, fallback: f32) -> Option<StartLanes> {
 /// stay with it). A stopped lane left where it was, e.g. inside the occluder it hit, would
 /// keep the scene from skipping that occluder ([`Sdf::distance_x8`]) for the live lanes.
 fn follow_live(live: u32, o: &mut Vec3x8, d: &mut Vec3x8, t: &mut F8) {
+    if live & ((1 << LANES) - 1) == (1 << LANES) - 1 {
+        // Every lane live: each keeps its own ray (the blends below would pick it anyway).
+        return;
+    }
     let j = live.trailing_zeros() as usize;
     let keep = F8::from(std::array::from_fn::<f32, LANES, _>(|i| {
         f32::from_bits(if live & (1 << i) != 0 { u32::MAX } else { 0 })
