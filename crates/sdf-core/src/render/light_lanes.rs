@@ -12,7 +12,10 @@ use super::{LightTerms, RenderPlan, SceneShader};
 use crate::counters::Counters;
 use crate::lighting::sanitize_shininess;
 use crate::lighting_x8::{half_vector_x8, CookTorranceLanes};
-use crate::packet::{hard_shadows_lanes_x8, soft_shadows_lanes_x8, ShadowLanes, Vec3x8, F8, LANES};
+use crate::packet::{
+    hard_shadows_lanes_x8, hard_visibility_lanes_x8, soft_shadows_lanes_x8, ShadowLanes, Vec3x8,
+    F8, LANES,
+};
 use crate::scene::{LightKind, Material, ShadingModel, Shadows, Sky, MAX_LIGHTS};
 use crate::sdf::Sdf;
 use crate::shadows::{Penumbra, SoftShadowSettings};
@@ -30,7 +33,9 @@ pub(super) struct TermLanes<'m> {
     shiny: u32,
     /// `shiny` as a lane mask.
     shiny_mask: F8,
-    pbr: Option<CookTorranceLanes>,
+    /// Cook-Torrance's constants, borrowed ([`SceneShader::pbr_lanes`] owned by the caller:
+    /// built into `TermLanes` they were copied whole, a `memcpy` per span).
+    pbr: Option<&'m CookTorranceLanes>,
     mats: &'m [&'m Material; LANES],
 }
 
@@ -126,7 +131,8 @@ impl<S: Sdf> SceneShader<'_, S> {
             Vec3x8::from_lanes(normals),
             Vec3x8::from_lanes(views),
         );
-        let lanes = self.term_lanes(p, n, v, ids, mats, u32::MAX);
+        let pbr = self.pbr_lanes(n, v, mats);
+        let lanes = self.term_lanes(p, n, v, ids, mats, u32::MAX, pbr.as_ref());
         let ambient = self.ambient_x8(&lanes).to_lanes();
         for (t, &a) in out.iter_mut().zip(&ambient) {
             *t = LightTerms {
@@ -168,7 +174,8 @@ impl<S: Sdf> SceneShader<'_, S> {
         occlusion: Option<&[f32; LANES]>,
         c: &mut Counters,
     ) -> Vec3x8 {
-        let lanes = self.term_lanes(p, n, v, ids, mats, lit);
+        let pbr = self.pbr_lanes(n, v, mats);
+        let lanes = self.term_lanes(p, n, v, ids, mats, lit, pbr.as_ref());
         let mut sum = self.ambient_x8(&lanes);
         if let Some(occ) = occlusion {
             sum = sum * F8::from(*occ);
@@ -181,17 +188,32 @@ impl<S: Sdf> SceneShader<'_, S> {
             if reaches == 0 {
                 continue;
             }
-            let vis = match self.shadow_lanes_x8(l, p, n, reaches, light.dir, light.distance, c) {
-                Some((_, vis)) => F8::from(vis),
-                None => F8::ONE,
-            };
+            let vis = self.shadow_visibility_x8(l, p, n, reaches, light.dir, light.distance, c);
+            let vis = vis.unwrap_or(F8::ONE);
             sum = add_where(lane_mask(reaches), sum, light.term, vis);
         }
         sum
     }
 
+    /// Cook-Torrance's constants of eight points (normals `n`, views `v`) where the scene
+    /// shades with it, for [`Self::term_lanes`].
+    #[inline(always)]
+    fn pbr_lanes(
+        &self,
+        n: Vec3x8,
+        v: Vec3x8,
+        mats: &[&Material; LANES],
+    ) -> Option<CookTorranceLanes> {
+        (self.scene.effects.shading == ShadingModel::Pbr).then(|| {
+            let albedos = mats.each_ref().map(|m| m.albedo);
+            let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
+            CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
+        })
+    }
+
     /// The shared parts of eight points' light terms, for the lanes in `wanted` (the others'
-    /// highlights are left out: their terms are not used).
+    /// highlights are left out: their terms are not used), with `pbr` ([`Self::pbr_lanes`]).
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn term_lanes<'m>(
         &self,
@@ -201,6 +223,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         ids: &[u16; LANES],
         mats: &'m [&'m Material; LANES],
         wanted: u32,
+        pbr: Option<&'m CookTorranceLanes>,
     ) -> TermLanes<'m> {
         let e = &self.scene.effects;
         let blinn_phong = e.shading == ShadingModel::BlinnPhong;
@@ -226,11 +249,6 @@ impl<S: Sdf> SceneShader<'_, S> {
                 bits,
             )
         };
-        let pbr = (e.shading == ShadingModel::Pbr).then(|| {
-            let albedos = mats.each_ref().map(|m| m.albedo);
-            let (rough, metal) = (mats.map(|m| m.roughness), mats.map(|m| m.metallic));
-            CookTorranceLanes::new(n, v, &albedos, &rough, &metal)
-        });
         TermLanes {
             p,
             n,
@@ -289,7 +307,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         let n_dot_l = n.dot(dir);
         let lambert = saturate(n_dot_l);
         let diffuse = albedo * lambert;
-        let f = if let Some(pbr) = &lanes.pbr {
+        let f = if let Some(pbr) = lanes.pbr {
             pbr.eval(dir)
         } else if lanes.shiny != 0 {
             // `blinn_phong`: the half vector and n·h lane-wise, the power per lane.
@@ -376,9 +394,7 @@ impl<S: Sdf> SceneShader<'_, S> {
         }
         let scene = self.scene;
         let m = &scene.march;
-        // `distance.min(max_distance)` per lane (`f32::min`: a NaN distance gives the reach).
-        let far = F8::from(distance.to_array().map(|d| d.min(m.max_distance)));
-        let lane = ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far);
+        let lane = self.shadow_query_lanes(p, n, asked, dir, distance);
         let (sdf, steps) = (&scene.sdf, scene.effects.shadow_steps);
         let rules = SoftShadowSettings::default();
         let rays = match mode {
@@ -400,6 +416,51 @@ impl<S: Sdf> SceneShader<'_, S> {
             }
         }
         Some((answered, vis))
+    }
+
+    /// [`Self::shadow_lanes_x8`]'s visibilities in lanes (1 in the lanes not answered), the
+    /// rays counted: hard shadows answered in lanes ([`hard_visibility_lanes_x8`], the same
+    /// bits and counts), soft ones through `shadow_lanes_x8`.
+    #[allow(clippy::too_many_arguments)]
+    fn shadow_visibility_x8(
+        &self,
+        light: usize,
+        p: Vec3x8,
+        n: Vec3x8,
+        asked: u32,
+        dir: Vec3x8,
+        distance: F8,
+        c: &mut Counters,
+    ) -> Option<F8> {
+        if self.plan.shadows[light] != Shadows::Hard {
+            let answers = self.shadow_lanes_x8(light, p, n, asked, dir, distance, c);
+            return answers.map(|(_, vis)| F8::from(vis));
+        }
+        if asked == 0 {
+            return None;
+        }
+        let lane = self.shadow_query_lanes(p, n, asked, dir, distance);
+        let (sdf, m) = (&self.scene.sdf, &self.scene.march);
+        let answers = hard_visibility_lanes_x8(sdf, self.layout().as_ref(), &lane, m);
+        answers.record(c);
+        Some(answers.visibility)
+    }
+
+    /// The shadow queries of the `asked` lanes' surface points `p` (normals `n`) toward
+    /// `dir`, `distance` away, in lanes (`shadow_query` lane-wise).
+    #[inline]
+    fn shadow_query_lanes(
+        &self,
+        p: Vec3x8,
+        n: Vec3x8,
+        asked: u32,
+        dir: Vec3x8,
+        distance: F8,
+    ) -> ShadowLanes {
+        let m = &self.scene.march;
+        // `distance.min(max_distance)` per lane (`f32::min`: a NaN distance gives the reach).
+        let far = F8::from(distance.to_array().map(|d| d.min(m.max_distance)));
+        ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far)
     }
 }
 
