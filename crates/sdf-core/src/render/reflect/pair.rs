@@ -14,7 +14,7 @@ use super::{Paths, Surfaces};
 use crate::counters::Counters;
 use crate::march::{MarchResult, Outcome};
 use crate::packet::{
-    hard_shadows2_lanes_x8, march2_x8_between, MarchX8, Segments, ShadowLanes, Vec3x8, F8, LANES,
+    hard_visibility2_lanes_x8, march2_x8_between, MarchX8, Segments, ShadowLanes, Vec3x8, F8, LANES,
 };
 use crate::ray::Ray;
 use crate::render::SceneShader;
@@ -86,7 +86,7 @@ impl<S: Sdf> SceneShader<'_, S> {
     /// [`Self::packet_shadows`] of two spans' surfaces (with their live lanes), the answers
     /// into each one's `answers`: where every light that casts a shadow casts a hard one
     /// through the scene's layout, both spans' shadow rays of a light are marched at once
-    /// ([`hard_shadows2_lanes_x8`]); otherwise span by span.
+    /// ([`hard_visibility2_lanes_x8`]); otherwise span by span.
     fn packet_shadows2(&self, spans: [(Option<&mut Surfaces>, u32); 2], c: &mut Counters) {
         let lights = 0..self.plan.lights;
         let hard = lights
@@ -122,12 +122,14 @@ impl<S: Sdf> SceneShader<'_, S> {
                 }));
                 ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far)
             });
-            let rays = hard_shadows2_lanes_x8(&scene.sdf, &layout, [&lanes[0], &lanes[1]], m);
-            for (h, rays) in [(&mut *a, &rays[0]), (&mut *b, &rays[1])] {
-                for (i, r) in rays.iter().enumerate() {
-                    if let Some(r) = r {
-                        r.record(c);
-                        h.answers[i][light] = r.visibility;
+            let answers =
+                hard_visibility2_lanes_x8(&scene.sdf, &layout, [&lanes[0], &lanes[1]], m);
+            for (h, got) in [(&mut *a, &answers[0]), (&mut *b, &answers[1])] {
+                got.record(c);
+                let vis = got.visibility.to_array();
+                for (i, answer) in h.answers.iter_mut().enumerate() {
+                    if got.answered & (1 << i) != 0 {
+                        answer[light] = vis[i];
                     }
                 }
             }
