@@ -27,7 +27,9 @@ fn per_lane(x: F8, f: impl Fn(f32) -> f32) -> F8 {
 #[inline]
 #[must_use]
 pub fn op_smooth_union_with_x8(kind: SmoothKind, a: F8, b: F8, k: f32) -> F8 {
-    let m = a.fast_min(b);
+    // `b.fast_min(a)` is `a` where the two are equal (`+0` and `−0`), as the scalar `a.min(b)`
+    // compiles (`minps` gives its second operand on a tie).
+    let m = b.fast_min(a);
     if !smooth_k(k) {
         return m;
     }
@@ -84,7 +86,8 @@ pub fn op_smooth_union_with_x8(kind: SmoothKind, a: F8, b: F8, k: f32) -> F8 {
 #[must_use]
 pub fn op_smooth_intersect_with_x8(kind: SmoothKind, a: F8, b: F8, k: f32) -> F8 {
     if !smooth_k(k) {
-        return a.fast_max(b);
+        // `a` on a tie of `±0`, as the scalar `a.max(b)` (see the union).
+        return b.fast_max(a);
     }
     -op_smooth_union_with_x8(kind, -a, -b, k)
 }
