@@ -28,9 +28,8 @@ pub use primitives::{
     sd_torus_x8,
 };
 pub use shadows::{
-    hard_shadows2_lanes_x8, hard_shadows_lanes_x8, hard_shadows_x8, hard_visibility2_lanes_x8,
-    hard_visibility_lanes_x8, soft_shadows_lanes_x8, soft_shadows_x8, HardVisibility, ShadowLanes,
-    ShadowQuery,
+    hard_shadows_lanes_x8, hard_shadows_x8, hard_visibility2_lanes_x8, hard_visibility_lanes_x8,
+    soft_shadows_lanes_x8, soft_shadows_x8, HardVisibility, ShadowLanes, ShadowQuery,
 };
 pub use vec::{floor_small_x8, round_x8, Vec3x8, F8, LANES};
 

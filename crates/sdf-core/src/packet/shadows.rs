@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use super::march::march_x8_between;
 use super::vec::{Vec3x8, F8, LANES};
-use crate::accel::{march2_layout_lanes_x8, march_layout_lanes_x8, Layout, RayLanes};
+use crate::accel::{march_layout_lanes_x8, Layout, RayLanes};
 use crate::march::{MarchResult, MarchSettings, Outcome};
 use crate::sdf::Sdf;
 use wide::{CmpEq, CmpGt, CmpLt};
@@ -135,54 +135,6 @@ pub fn hard_shadows_lanes_x8<S: Sdf + ?Sized>(
         None => march_x8_between(sdf, o, d, F8::ZERO, reach, live, settings).results,
     };
     hard_answers(live, &results, &mut out);
-    out
-}
-
-/// [`hard_shadows_lanes_x8`] of two packets of queries through `layout`, their marches at
-/// once ([`march2_layout_lanes_x8`]), each lane's answer bit for bit its packet's own.
-#[must_use]
-pub fn hard_shadows2_lanes_x8<S: Sdf + ?Sized>(
-    sdf: &S,
-    layout: &Layout,
-    queries: [&ShadowLanes; 2],
-    settings: &MarchSettings,
-) -> [[Option<ShadowRay>; LANES]; 2] {
-    let mut out = [[None; LANES]; 2];
-    let [qa, qb] = queries;
-    let (oa, ob) = out.split_at_mut(1);
-    let starts = [
-        starts_x8(qa, settings.max_distance, &mut oa[0]),
-        starts_x8(qb, settings.max_distance, &mut ob[0]),
-    ];
-    let [Some((la, oa, da, ra)), Some((lb, ob, db, rb))] = starts else {
-        // At most one packet marches: as its own call marches it.
-        for (k, q) in queries.into_iter().enumerate() {
-            if starts[k].is_some() {
-                out[k] = hard_shadows_lanes_x8(sdf, Some(layout), q, settings);
-            }
-        }
-        return out;
-    };
-    let lanes = [
-        RayLanes {
-            o: oa,
-            d: da,
-            reach: ra,
-        },
-        RayLanes {
-            o: ob,
-            d: db,
-            reach: rb,
-        },
-    ];
-    let mut results = [[MarchResult::stopped(Outcome::Miss, 0.0, 0, f32::MAX); LANES]; 2];
-    let space = sdf.empty_space();
-    let pair = [(&lanes[0], la), (&lanes[1], lb)];
-    let [ra, rb] = &mut results;
-    march2_layout_lanes_x8(sdf, layout, space.as_ref(), pair, settings, [ra, rb]);
-    for (k, live) in [la, lb].into_iter().enumerate() {
-        hard_answers(live, &results[k], &mut out[k]);
-    }
     out
 }
 

@@ -122,8 +122,7 @@ impl<S: Sdf> SceneShader<'_, S> {
                 }));
                 ShadowLanes::from_surfaces(asked, p, n, m.epsilon, dir, far)
             });
-            let answers =
-                hard_visibility2_lanes_x8(&scene.sdf, &layout, [&lanes[0], &lanes[1]], m);
+            let answers = hard_visibility2_lanes_x8(&scene.sdf, &layout, [&lanes[0], &lanes[1]], m);
             for (h, got) in [(&mut *a, &answers[0]), (&mut *b, &answers[1])] {
                 got.record(c);
                 let vis = got.visibility.to_array();
