@@ -28,6 +28,7 @@
 //!
 //! Under [`crate::accel::textbook`] the volume shader does not come here.
 
+mod expf;
 mod lattice;
 mod light;
 mod noise;
@@ -35,6 +36,7 @@ mod noise;
 use glam::Vec3;
 use wide::{CmpGt, CmpLe, CmpLt};
 
+pub use expf::exp_x8;
 pub use lattice::Lattice;
 use light::LightQueue;
 pub use noise::{fbm3_x8, value_noise3_x8, CornerCache};
@@ -226,12 +228,11 @@ impl Volume {
             let bits = dense.move_mask() as u32;
             let mut spent = 0u32;
             if bits != 0 {
-                // `−σ ρ Δt` lane-wise in the plain order, its `exp` lane by lane (libm's, as
-                // the plain march), the weight `T (1 − ΔT)` and the new `T` lane-wise.
-                let arg = (F8::splat(-self.sigma) * self.density_of_x8(raw) * dt).to_array();
-                let mut dtr = [1.0_f32; LANES];
-                for_bits(bits, |i| dtr[i] = arg[i].exp());
-                let dtr = F8::from(dtr);
+                // `−σ ρ Δt` lane-wise in the plain order, its `exp` in lanes (the C library's
+                // `expf` bit for bit, `volume_x8/expf.rs`), the weight `T (1 − ΔT)` and the
+                // new `T` lane-wise.
+                let arg = F8::splat(-self.sigma) * self.density_of_x8(raw) * dt;
+                let dtr = dense.blend(exp_x8(dense.blend(arg, F8::ZERO)), F8::ONE);
                 let w = (trans * (F8::ONE - dtr)).to_array();
                 if sun.is_some() {
                     for_bits(bits, |i| {

@@ -119,12 +119,13 @@ impl Volume {
             if self.light_march {
                 depth = self.light_depths_x8(&dense, g, l, &mut q.corners, q.lattice, c);
             }
-            for (d, depth) in dense.iter().zip(depth).take(g) {
-                let ts = if self.light_march {
-                    (-self.sigma * depth).exp()
-                } else {
-                    1.0
-                };
+            // `exp(−σ · depth)` in lanes (the C library's `expf` bit for bit).
+            let ts = if self.light_march {
+                super::exp_x8(F8::splat(-self.sigma) * F8::from(depth)).to_array()
+            } else {
+                [1.0; LANES]
+            };
+            for ((d, &ts), _) in dense.iter().zip(&ts).zip(0..g) {
                 let mut light = self.ambient;
                 light += radiance * (ts * phase[d.lane]);
                 out[d.lane].radiance += d.w * self.albedo * light;
