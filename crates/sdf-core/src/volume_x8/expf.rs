@@ -59,8 +59,10 @@ const C0: u64 = 0x3ebc_6af8_4b91_2394;
 const C1: u64 = 0x3f2e_bfce_50fa_c4f3;
 const C2: u64 = 0x3f96_2e42_ff0c_52d6;
 
-/// The lanes' `expf` of four arguments in `(−88, 88)`.
-#[inline(always)]
+/// The lanes' `expf` of four arguments in `(−88, 88)`. Not inlined: the two halves of a
+/// packet inlined side by side were merged into 512-bit instructions (and a gather) where
+/// the CPU has AVX-512, which slowed the whole core down (12 % more CPU time per frame).
+#[inline(never)]
 fn exp4(x: [f32; 4]) -> [f32; 4] {
     let c = |b: u64| f64x4::splat(f64::from_bits(b));
     let (inv, shift) = (c(INV_LN2_N), c(SHIFT));
